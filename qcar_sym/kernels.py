@@ -1,0 +1,155 @@
+"""Numeric kernels: the only module that lambdifies (NumPy, ``cse=True``).
+
+Every kernel takes the parameters in :data:`qcar_sym.symbols.PARAMETERS` order
+(m1, m2, cs, k1, k2; SI units) as scalars or arrays that broadcast together, and
+returns float arrays of shape ``batch_shape + result_shape``.  One call on arrays
+of 10^6 designs gives the same numbers as 10^6 scalar calls.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from . import derivation as D
+from .symbols import parameter_symbols
+
+__all__ = [
+    "characteristic_polynomial",
+    "lambdify_array",
+    "mck",
+    "output_matrices",
+    "state_space",
+    "transfer_function",
+    "transfer_functions",
+]
+
+
+def _cheapest(expr: sp.Expr) -> sp.Expr:
+    """The form with fewest operations among expanded, factored and Horner forms."""
+    forms = [expr]
+    if expr.free_symbols:
+        forms += [sp.factor(expr), sp.horner(sp.expand(expr))]
+    return min(forms, key=lambda e: (sp.count_ops(e), forms.index(e)))
+
+
+def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None) -> Callable:
+    """Compile expressions into one broadcasting NumPy function.
+
+    Parameters
+    ----------
+    exprs
+        Flat sequence of SymPy expressions (row-major for a matrix result).
+    shape
+        Shape of the result per design; ``prod(shape) == len(exprs)``.
+    args
+        Argument symbols; default the parameter symbols in table order.
+    """
+    args = parameter_symbols() if args is None else tuple(args)
+    exprs = [_cheapest(sp.sympify(e)) for e in exprs]
+    if int(np.prod(shape)) != len(exprs):
+        raise ValueError("shape does not match the number of expressions")
+    f = sp.lambdify(args, exprs, modules="numpy", cse=True)
+    n = len(exprs)
+
+    def kernel(*values):
+        if len(values) != len(args):
+            raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(map(str, args))})")
+        arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+        batch = arrays[0].shape
+        out = np.empty((n, *batch))
+        for i, v in enumerate(f(*arrays)):
+            out[i] = v
+        return np.moveaxis(out, 0, -1).reshape(*batch, *shape)
+
+    kernel.__doc__ = f"Lambdified kernel of {n} expression(s) in ({', '.join(map(str, args))})."
+    return kernel
+
+
+def _flat(m: sp.Matrix) -> list[sp.Expr]:
+    return list(m)
+
+
+@cache
+def state_space() -> Callable:
+    """Kernel returning ``(A, B)``: shapes (..., 4, 4) and (..., 4, 2) (eq. 20-22)."""
+    A, B = D.state_space()
+    f = lambdify_array(_flat(A) + _flat(B), (24,))
+
+    def kernel(*p):
+        v = f(*p)
+        return v[..., :16].reshape(*v.shape[:-1], 4, 4), v[..., 16:].reshape(*v.shape[:-1], 4, 2)
+
+    return kernel
+
+
+@cache
+def output_matrices(name: str) -> Callable:
+    """Kernel returning ``(C, D)`` of one output: shapes (..., 1, 4) and (..., 1, 2)."""
+    C, Dm = D.state_space_outputs(name)
+    f = lambdify_array(_flat(C) + _flat(Dm), (6,))
+
+    def kernel(*p):
+        v = f(*p)
+        return v[..., None, :4], v[..., None, 4:]
+
+    return kernel
+
+
+@cache
+def transfer_function(key: str) -> Callable:
+    """Kernel returning ``(num, den)`` coefficient arrays, descending powers of s."""
+    num, den = D.transfer_function(key)
+    nc, dc = num.all_coeffs(), den.all_coeffs()
+    f = lambdify_array(nc + dc, (len(nc) + len(dc),))
+
+    def kernel(*p):
+        v = f(*p)
+        return v[..., : len(nc)], v[..., len(nc) :]
+
+    return kernel
+
+
+@cache
+def characteristic_polynomial() -> Callable:
+    """Kernel returning det Z(s) coefficients (..., 5), descending powers of s."""
+    return lambdify_array(D.characteristic_polynomial().all_coeffs(), (5,))
+
+
+@cache
+def mck() -> Callable:
+    """Kernel returning ``(M, C, K, E)``, each (..., 2, 2) (eq. 3-6)."""
+    mats = D.mck()
+    f = lambdify_array([e for m in mats for e in m], (16,))
+
+    def kernel(*p):
+        v = f(*p)
+        b = v.shape[:-1]
+        return tuple(v[..., 4 * i : 4 * i + 4].reshape(*b, 2, 2) for i in range(4))
+
+    return kernel
+
+
+@cache
+def transfer_functions(keys: tuple[str, ...] = D.TRANSFER_FUNCTIONS) -> Callable:
+    """One kernel for several transfer functions (shared subexpressions computed once).
+
+    Returns a function of the parameters giving ``{key: (num, den)}``.
+    """
+    polys = [D.transfer_function(k) for k in keys]
+    sizes = [(len(n.all_coeffs()), len(d.all_coeffs())) for n, d in polys]
+    exprs = [c for n, d in polys for c in (*n.all_coeffs(), *d.all_coeffs())]
+    f = lambdify_array(exprs, (len(exprs),))
+
+    def kernel(*p):
+        v = f(*p)
+        out, i = {}, 0
+        for key, (nn, nd) in zip(keys, sizes, strict=True):
+            out[key] = (v[..., i : i + nn], v[..., i + nn : i + nn + nd])
+            i += nn + nd
+        return out
+
+    return kernel

@@ -1,0 +1,100 @@
+"""The symbol table: every paper symbol with its meaning, SI unit and LaTeX.
+
+This is the single source of truth for names and for the argument order of every
+lambdified kernel (:data:`PARAMETERS`).  Paper symbols are the code names (Tab. 1,
+eq. 1).  Creating SymPy symbols is cheap and derives nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+__all__ = [
+    "PARAMETERS",
+    "SIGNALS",
+    "SymbolInfo",
+    "TABLE",
+    "info",
+    "parameter_symbols",
+    "s",
+    "signal",
+    "sym",
+    "t",
+]
+
+
+@dataclass(frozen=True)
+class SymbolInfo:
+    """One row of the symbol table."""
+
+    name: str
+    meaning: str
+    unit: str
+    latex: str
+    kind: str  # "parameter", "coordinate", "input" or "variable"
+
+
+TABLE: tuple[SymbolInfo, ...] = (
+    SymbolInfo("m1", "body (sprung) mass", "kg", r"m_1", "parameter"),
+    SymbolInfo("m2", "wheel (unsprung) mass", "kg", r"m_2", "parameter"),
+    SymbolInfo("cs", "suspension damping coefficient", "N s/m", r"c_s", "parameter"),
+    SymbolInfo("k1", "suspension spring stiffness", "N/m", r"k_1", "parameter"),
+    SymbolInfo("k2", "tyre stiffness", "N/m", r"k_2", "parameter"),
+    SymbolInfo("zk", "body vertical displacement", "m", r"z_k", "coordinate"),
+    SymbolInfo("zp", "wheel vertical displacement", "m", r"z_p", "coordinate"),
+    SymbolInfo("zr", "road elevation under the tyre", "m", r"z_r", "input"),
+    SymbolInfo("fa", "actuator force (on body +, on wheel -)", "N", r"f_a", "input"),
+    SymbolInfo("s", "Laplace variable", "1/s", r"s", "variable"),
+    SymbolInfo("t", "time", "s", r"t", "variable"),
+)
+
+#: Lambdify argument order of every parameter kernel (never ``free_symbols``).
+PARAMETERS: tuple[str, ...] = tuple(r.name for r in TABLE if r.kind == "parameter")
+#: Time-dependent signals: generalised coordinates first, then inputs.
+SIGNALS: tuple[str, ...] = tuple(r.name for r in TABLE if r.kind in ("coordinate", "input"))
+
+_BY_NAME = {r.name: r for r in TABLE}
+
+
+def info(name: str) -> SymbolInfo:
+    """Table row of ``name``; ``KeyError`` naming the known symbols otherwise."""
+    try:
+        return _BY_NAME[name]
+    except KeyError:
+        known = ", ".join(_BY_NAME)
+        raise KeyError(f"unknown symbol {name!r}; known symbols: {known}") from None
+
+
+@cache
+def sym(name: str) -> sp.Symbol:
+    """The SymPy symbol of a parameter (positive real) or of ``s`` / ``t``."""
+    row = info(name)
+    if row.kind == "parameter":
+        return sp.Symbol(name, positive=True)
+    if name == "t":
+        return sp.Symbol("t", real=True)
+    if name == "s":
+        return sp.Symbol("s")
+    # Constant-valued symbol for a signal (used for Laplace-domain amplitudes).
+    return sp.Symbol(name)
+
+
+@cache
+def signal(name: str) -> sp.Function:
+    """A signal as an undefined function of time, e.g. ``zk(t)``."""
+    row = info(name)
+    if row.kind not in ("coordinate", "input"):
+        raise ValueError(f"{name!r} is a {row.kind}, not a signal")
+    return sp.Function(name, real=True)(sym("t"))
+
+
+def parameter_symbols() -> tuple[sp.Symbol, ...]:
+    """The parameter symbols in :data:`PARAMETERS` order (m1, m2, cs, k1, k2)."""
+    return tuple(sym(n) for n in PARAMETERS)
+
+
+s = sym("s")
+t = sym("t")

@@ -1,0 +1,66 @@
+"""Repository contracts: README test command == .ci/run, pins, notebook hygiene."""
+
+import json
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def readme_test_command() -> str:
+    text = (ROOT / "README.md").read_text()
+    m = re.search(r"<!-- test-command -->\s*```bash\n(.+?)\n```", text, re.S)
+    assert m, "README.md must mark its test command with <!-- test-command -->"
+    return m.group(1).strip()
+
+
+def test_ci_runs_the_readme_test_command_verbatim():
+    cmd = readme_test_command()
+    lines = [ln.strip() for ln in (ROOT / ".ci" / "run").read_text().splitlines()]
+    assert cmd in lines
+    for tool in ("ruff check", "ruff format --check", "--nbval ", "environment.txt"):
+        assert tool in cmd
+    assert "--nbval-lax" not in cmd
+
+
+def test_environment_pins_everything_and_installs_the_package():
+    lines = [ln.strip() for ln in (ROOT / "environment.txt").read_text().splitlines()]
+    reqs = [ln for ln in lines if ln and not ln.startswith("#")]
+    assert reqs[-1] == "-e ."
+    for r in reqs[:-1]:
+        assert re.fullmatch(r"[A-Za-z0-9_.\-]+==[0-9][A-Za-z0-9_.\-+]*", r), r
+    names = {r.split("==")[0].lower() for r in reqs[:-1]}
+    for needed in (
+        "sympy",
+        "numpy",
+        "scipy",
+        "control",
+        "matplotlib",
+        "jupyter",
+        "nbval",
+        "ruff",
+        "hypothesis",
+    ):
+        assert needed in names
+
+
+def test_notebooks_are_numbered_executed_and_open_with_objectives():
+    nbs = sorted((ROOT / "notebooks").glob("*.ipynb"))
+    assert nbs
+    for i, nb in enumerate(nbs):
+        assert re.fullmatch(r"\d\d-[a-z0-9]+(-[a-z0-9]+)*\.ipynb", nb.name), nb.name
+        assert int(nb.name[:2]) == i, "notebook numbers are consecutive from 00"
+        cells = json.loads(nb.read_text())["cells"]
+        assert cells[0]["cell_type"] == "markdown" and "Objectives" in "".join(cells[0]["source"])
+        code = [c for c in cells if c["cell_type"] == "code"]
+        assert "%matplotlib inline" in "".join(code[0]["source"])
+        counts = [c["execution_count"] for c in code]
+        assert counts == list(range(1, len(code) + 1)), f"{nb.name}: re-run top to bottom"
+        for c in code:
+            src = "".join(c["source"])
+            assert "NBVAL_IGNORE_OUTPUT" not in src or "time" in src.lower(), (
+                f"{nb.name}: ignore only timings"
+            )
+            assert "np.random.seed" not in src and "default_rng()" not in src, f"{nb.name}: seeded rng only"
+            for out in c.get("outputs", []):
+                assert out["output_type"] != "error", nb.name
