@@ -64,3 +64,6 @@ def test_version_and_help():
     assert code == 0 and out.startswith("qcar_sym ")
     code, out, _ = run("--help")
     assert code == 0 and "analyse" in out and "report" in out
+    for cmd in ("report", "analyse"):
+        code, out, _ = run(cmd, "--help")
+        assert code == 0 and "example: python -m qcar_sym" in out

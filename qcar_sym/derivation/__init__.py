@@ -15,7 +15,7 @@ from functools import cache
 
 import sympy as sp
 
-from .symbols import s, signal, sym, t
+from ..symbols import s, signal, sym, t
 
 __all__ = [
     "INPUTS",

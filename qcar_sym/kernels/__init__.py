@@ -14,8 +14,8 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from . import derivation as D
-from .symbols import parameter_symbols
+from .. import derivation as D
+from ..symbols import parameter_symbols
 
 __all__ = [
     "characteristic_polynomial",
