@@ -50,7 +50,22 @@ def execute(path: str | Path, timeout: int = 600):
         where = f"cell {cell}" if cell is not None else "a cell"
         first = str(exc).strip().splitlines()[-1] if str(exc).strip() else type(exc).__name__
         raise NotebookFailed(f"{path.name}: {where} failed: {first}") from None
+    for c in nb.cells:
+        if c.cell_type == "code":
+            c.outputs = _coalesce_streams(c.outputs)
     return nb
+
+
+def _coalesce_streams(outputs):
+    """Merge consecutive stream outputs of one name (chunking depends on timing)."""
+    merged = []
+    for out in outputs:
+        prev = merged[-1] if merged else None
+        if prev is not None and out.output_type == "stream" == prev.output_type and out.name == prev.name:
+            prev.text += out.text
+        else:
+            merged.append(out)
+    return merged
 
 
 def refresh(paths) -> None:
