@@ -5,6 +5,8 @@ The keys of :func:`analyse` are a public contract (see README): add, never renam
 
 from __future__ import annotations
 
+import numpy as np
+
 from . import derivation as D
 from . import linear
 from .params import QuarterCar
@@ -14,11 +16,35 @@ __all__ = ["analyse", "format_polynomial", "report_text"]
 
 
 def analyse(car: QuarterCar) -> dict:
-    """JSON-ready analysis of one car (``analyse --json``)."""
+    """JSON-ready analysis of one car (``analyse --json``).
+
+    ``natural_frequencies_rad_s`` and ``mode_shapes`` are undamped (eig(K, M), mode
+    shapes mass-normalised, columns = modes); ``damping_ratios`` and
+    ``damped_frequencies_rad_s`` come from the poles, one per mode, low mode first;
+    ``controllable`` is from the actuator force fa, ``observable`` from the body
+    displacement zk.
+    """
+    from . import controllability, modal, stability
+
+    w, u = linear.modes(car)
+    damping = modal.modal_damping(car)
+    rh = stability.routh_hurwitz(car)
+    poles = linear.poles(car)
+    ctrl = controllability.physical(car, "fa", "zk")
     return {
         "parameters": car.as_dict(),
         "transfer_functions": linear.transfer_functions(car),
         "characteristic_polynomial": linear.characteristic_polynomial(car).tolist(),
+        "natural_frequencies_rad_s": w.tolist(),
+        "mode_shapes": u.tolist(),
+        "poles": [{"re": float(p.real), "im": float(p.imag)} for p in poles],
+        "damping_ratios": [r.zeta for r in damping],
+        "damped_frequencies_rad_s": [r.wd for r in damping],
+        "asymptotically_stable": bool(rh["asymptotically_stable"] and np.all(poles.real < 0)),
+        "controllable": ctrl["rank_Qc"] == 4,
+        "observable": ctrl["rank_Qo"] == 4,
+        "controllability": {"input": "fa", "rank": ctrl["rank_Qc"]},
+        "observability": {"output": "zk", "rank": ctrl["rank_Qo"]},
     }
 
 

@@ -67,3 +67,30 @@ def test_version_and_help():
     for cmd in ("report", "analyse"):
         code, out, _ = run(cmd, "--help")
         assert code == 0 and "example: python -m qcar_sym" in out
+
+
+def test_analyse_json_analysis_keys_for_any_car(capsys):
+    assert main(["analyse", "--json", "--m1", "320", "--k1", "15000", "--cs", "900"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    w = out["natural_frequencies_rad_s"]
+    assert w == sorted(w) and len(w) == 2
+    # independent: eig(M^-1 K) by numpy
+    M = np.diag([320.0, 33.0])
+    K = np.array([[15000.0, -15000.0], [-15000.0, 215000.0]])
+    np.testing.assert_allclose(w, np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)))
+    u = np.array(out["mode_shapes"])
+    np.testing.assert_allclose(u.T @ M @ u, np.eye(2), atol=1e-12)
+    poles = np.array([p["re"] + 1j * p["im"] for p in out["poles"]])
+    np.testing.assert_allclose(
+        np.sort(np.abs(np.roots(out["characteristic_polynomial"]))), np.sort(np.abs(poles))
+    )
+    upper = poles[poles.imag > 0]
+    np.testing.assert_allclose(out["damping_ratios"], -upper.real / np.abs(upper))
+    np.testing.assert_allclose(out["damped_frequencies_rad_s"], upper.imag)
+    assert out["asymptotically_stable"] is True
+    assert out["controllable"] is True and out["observable"] is True
+
+
+def test_undamped_car_is_not_asymptotically_stable(capsys):
+    assert main(["analyse", "--json", "--cs", "0"]) == 0
+    assert json.loads(capsys.readouterr().out)["asymptotically_stable"] is False

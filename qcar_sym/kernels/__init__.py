@@ -32,11 +32,13 @@ def _cheapest(expr: sp.Expr) -> sp.Expr:
     """The form with fewest operations among expanded, factored and Horner forms."""
     forms = [expr]
     if expr.free_symbols:
-        forms += [sp.factor(expr), sp.horner(sp.expand(expr))]
+        forms.append(sp.factor(expr))
+        if expr.is_polynomial(*expr.free_symbols):
+            forms.append(sp.horner(sp.expand(expr)))
     return min(forms, key=lambda e: (sp.count_ops(e), forms.index(e)))
 
 
-def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None) -> Callable:
+def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None, dtype=float) -> Callable:
     """Compile expressions into one broadcasting NumPy function.
 
     Parameters
@@ -47,6 +49,8 @@ def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None) 
         Shape of the result per design; ``prod(shape) == len(exprs)``.
     args
         Argument symbols; default the parameter symbols in table order.
+    dtype
+        Dtype of inputs and result (``complex`` for kernels evaluated at poles).
     """
     args = parameter_symbols() if args is None else tuple(args)
     exprs = [_cheapest(sp.sympify(e)) for e in exprs]
@@ -58,12 +62,12 @@ def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None) 
     def kernel(*values):
         if len(values) != len(args):
             raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(map(str, args))})")
-        arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in values))
+        arrays = np.broadcast_arrays(*(np.asarray(v, dtype=dtype) for v in values))
         batch = arrays[0].shape
-        out = np.empty((n, *batch))
+        out = np.empty((n, *batch), dtype=dtype)
         for i, v in enumerate(f(*arrays)):
             out[i] = v
-        return np.moveaxis(out, 0, -1).reshape(*batch, *shape)
+        return np.moveaxis(out, 0, -1).reshape(batch + tuple(shape))
 
     kernel.__doc__ = f"Lambdified kernel of {n} expression(s) in ({', '.join(map(str, args))})."
     return kernel

@@ -1,0 +1,180 @@
+"""Poles three ways, eigenvectors and damping (paper sec. 3, Tab. 2, eq. 10-17).
+
+SI units: frequencies in rad/s (Hz where named ``*_hz``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.signal as sig
+
+from . import linear
+from .params import QuarterCar
+
+__all__ = [
+    "DampingRow",
+    "damping_table",
+    "matlab_normalise",
+    "modal_damping",
+    "poles_by_convolution",
+    "poles_by_generalised_eig",
+    "poles_by_residue",
+    "residues",
+]
+
+
+def poles_by_convolution(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 1 of sec. 3: ``C = conv(a, b)``, ``e = conv(d, d)``, ``f = C - [0 0 e]``.
+
+    ``a = [m1 cs k1]`` and ``b = [m2 cs k1+k2]`` are the diagonal entries of
+    ``M s^2 + C s + K``, ``d = [-cs -k1]`` the off-diagonal one, so ``f`` is
+    ``det Z(s)`` and its roots are the poles.
+    """
+    a = np.array([car.m1, car.cs, car.k1])
+    b = np.array([car.m2, car.cs, car.k1 + car.k2])
+    d = np.array([-car.cs, -car.k1])
+    C = np.convolve(a, b)
+    e = np.convolve(d, d)
+    f = C - np.concatenate([[0.0, 0.0], e])
+    return {"C": C, "e": e, "f": f, "poles": linear.sort_poles(np.roots(f))}
+
+
+def residues(car: QuarterCar, key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Partial fractions ``num/den = sum r_i/(s - p_i) + k(s)`` of one transfer function."""
+    num, den = linear.transfer_function(car, key)
+    return sig.residue(num, den)
+
+
+def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 2 of sec. 3: state space -> ``ss2tf`` -> ``residue`` (the poles p).
+
+    As in the paper, input fa and outputs (zk, zp).  ``paper_r, paper_k`` reproduce the
+    paper's printout: MATLAB's ``residue(num, den)`` with the 2-row ``num`` of ``ss2tf``
+    reads the matrix column by column as *one* polynomial of degree 5, a polynomial
+    without meaning (hence a direct term of two entries).  ``r_zk``, ``r_zp`` are the
+    residues of zk/fa and zp/fa taken one at a time.
+    """
+    A, B = linear.state_space(car)
+    C = np.eye(4)[:2]
+    num, den = sig.ss2tf(A, B[:, [0]], C, np.zeros((2, 1)))
+    num = np.where(np.abs(num) < 1e-9 * np.abs(num).max(), 0.0, num)  # round-off of exact zeros
+    flat = np.trim_zeros(num.flatten(order="F"), "f")
+    r, p, k = sig.residue(flat, den)
+    r_zk, p_zk, _ = sig.residue(num[0], den)
+    r_zp, _, _ = sig.residue(num[1], den)
+    order = _order(p)
+    order_zk = _order(p_zk)
+    return {
+        "num": num,
+        "den": den,
+        "paper_r": r[order],
+        "paper_k": k,
+        "poles": p[order],
+        "r_zk": r_zk[order_zk],
+        "r_zp": r_zp[order_zk],
+    }
+
+
+def _order(p):
+    p = np.asarray(p)
+    return np.lexsort((-p.imag, np.round(np.abs(p), 9)))
+
+
+def matlab_normalise(v: np.ndarray) -> np.ndarray:
+    """Divide each column by its largest component (largest ``|re| + |im|``, as LAPACK).
+
+    An eigenvector is defined up to a complex factor; MATLAB scales the largest
+    component to ``|re| + |im| = 1`` with an arbitrary phase.  Dividing by that
+    component removes both, so columns from any solver compare entry by entry.
+    """
+    v = np.asarray(v, dtype=complex)
+    idx = np.argmax(np.abs(v.real) + np.abs(v.imag), axis=0)
+    return v / v[idx, np.arange(v.shape[1])]
+
+
+def poles_by_generalised_eig(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 3 of sec. 3: ``eig(A, B)`` with ``A = [0 I; -K 0]``, ``B = [I 0; C M]``.
+
+    ``A x = lambda B x`` with ``x = (q, q')`` gives ``q' = lambda q`` and
+    ``(M lambda^2 + C lambda + K) q = 0``: the paper's first-order form is right.
+    Returns the poles and eigenvectors (columns, each scaled so its largest component
+    is 1), both sorted low mode first.
+    """
+    M, C, K, _ = linear.matrices(car)
+    Z, eye = np.zeros((2, 2)), np.eye(2)
+    Aa = np.block([[Z, eye], [-K, Z]])
+    Bb = np.block([[eye, Z], [C, M]])
+    w, v = sla.eig(Aa, Bb)
+    order = _order(w)
+    return {"A": Aa, "B": Bb, "poles": w[order], "vectors": matlab_normalise(v[:, order])}
+
+
+@dataclass(frozen=True)
+class DampingRow:
+    """Damping of one mode from its complex pole pair p = -zeta wn +/- j wd."""
+
+    mode: int
+    pole: complex
+    wn: float  # |p| [rad/s]
+    zeta: float  # -Re(p)/|p|
+    wd: float  # Im(p) [rad/s]
+
+
+def modal_damping(car: QuarterCar) -> list[DampingRow]:
+    """wn, zeta and wd of each pole pair, low mode first.
+
+    A complex pair ``p, conj(p)`` gives ``wn = |p|``, ``zeta = -Re(p)/|p|``,
+    ``wd = Im(p)``.  Real poles (an overdamped mode) are paired by size and give the
+    equivalent ``wn = sqrt(p1 p2)``, ``zeta = -(p1 + p2)/(2 wn) >= 1``, ``wd = 0``; the
+    ``pole`` reported is then the one of smaller magnitude.
+    """
+    p = linear.poles(car)
+    tol = 1e-9 * np.abs(p).max()
+    pairs = [(q, np.conj(q)) for q in p if q.imag > tol]
+    real = np.sort(p.real[np.abs(p.imag) <= tol])[::-1]  # -small first
+    pairs += [(complex(real[i]), complex(real[i + 1])) for i in range(0, len(real) - 1, 2)]
+    rows = []
+    for a, b in pairs:
+        wn = float(np.sqrt((a * b).real))
+        zeta = float(-(a + b).real / (2 * wn)) if wn > 0 else float("nan")
+        rows.append((wn, complex(a), zeta, float(abs(a.imag))))
+    rows.sort(key=lambda r: r[0])
+    return [DampingRow(i + 1, r[1], r[0], r[2], r[3]) for i, r in enumerate(rows)]
+
+
+def damping_table(car: QuarterCar) -> list[dict]:
+    """The three routes side by side per mode (eq. 10-17).
+
+    * ``exact``: |p|, zeta = -Re(p)/|p|, wd = Im(p) from the poles;
+    * ``paper``: the paper's route, zeta = -Re(p)/w_undamped with w from eig(K, M)
+      (eq. 11-12) and wd = w sqrt(1 - zeta^2) (eq. 10);
+    * ``sdof``: one-degree-of-freedom estimates (eq. 15-17), sqrt(k1/m1),
+      cs/(2 sqrt(k1 m1)) and sqrt(k2/m2), cs/(2 sqrt(k2 m2)).
+    """
+    w, _ = linear.modes(car)
+    rows = modal_damping(car)
+    sdof_w = (np.sqrt(car.k1 / car.m1), np.sqrt(car.k2 / car.m2))
+    sdof_z = (car.cs / (2 * np.sqrt(car.k1 * car.m1)), car.cs / (2 * np.sqrt(car.k2 * car.m2)))
+    out = []
+    for i, r in enumerate(rows):
+        zeta_paper = -r.pole.real / w[i]
+        out.append(
+            {
+                "mode": r.mode,
+                "exact": {"wn": r.wn, "zeta": r.zeta, "wd": r.wd},
+                "paper": {
+                    "wn": float(w[i]),
+                    "zeta": zeta_paper,
+                    "wd": float(w[i] * np.sqrt(1 - zeta_paper**2)),
+                },
+                "sdof": {
+                    "wn": float(sdof_w[i]),
+                    "zeta": float(sdof_z[i]),
+                    "wd": float(sdof_w[i] * np.sqrt(1 - sdof_z[i] ** 2)),
+                },
+            }
+        )
+    return out

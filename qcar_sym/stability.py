@@ -1,0 +1,81 @@
+"""Stability: Lyapunov equation, state feedback eig(A - BK), Routh-Hurwitz (sec. 4).
+
+Lyapunov (continuous time): the car ``x' = A x`` is asymptotically stable iff for a
+symmetric positive definite Q the solution P of ``A^T P + P A = -Q`` is positive
+definite; ``V(x) = x^T P x`` is then a Lyapunov function.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import linear
+from .kernels import analysis as KA
+from .params import QuarterCar
+
+__all__ = [
+    "PAPER_K",
+    "closed_loop_poles",
+    "is_positive_definite",
+    "lyapunov",
+    "paper_lyapunov_check",
+    "routh_hurwitz",
+]
+
+#: The state-feedback gain of sec. 4 (N/m, N/m, N s/m, N s/m on zk, zp, zk', zp').
+PAPER_K = np.array([[0.01, 1.0, 0.01, 0.1]])
+
+
+def is_positive_definite(P: np.ndarray) -> bool:
+    """Symmetric and all eigenvalues > 0 (Cholesky succeeds)."""
+    P = np.asarray(P, dtype=float)
+    if not np.allclose(P, P.T, rtol=1e-10, atol=0):
+        return False
+    try:
+        np.linalg.cholesky(P)
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def lyapunov(car: QuarterCar, Q: np.ndarray | None = None) -> dict:
+    """Solve ``A^T P + P A = -Q`` (default Q = I); report P, its eigenvalues and the verdict."""
+    A, _ = linear.state_space(car)
+    Q = np.eye(4) if Q is None else np.asarray(Q, dtype=float)
+    if Q.shape != (4, 4) or not is_positive_definite(Q):
+        raise ValueError("Q must be a symmetric positive definite 4x4 matrix")
+    P = sla.solve_continuous_lyapunov(A.T, -Q)
+    P = (P + P.T) / 2
+    residual = np.abs(A.T @ P + P @ A + Q).max() / np.abs(Q).max()
+    eig = np.linalg.eigvalsh(P)
+    return {"P": P, "eigenvalues": eig, "residual": float(residual), "positive_definite": bool(eig.min() > 0)}
+
+
+def paper_lyapunov_check(car: QuarterCar) -> dict:
+    """What the MATLAB lines of sec. 4 compute: ``C = A Q + Q A^T`` with Q = I and det(C).
+
+    With Q = I, ``C = A + A^T``; the paper prints it and ``ans = det(C)`` and concludes
+    from ``det(C) > 0`` that C is positive.  The eigenvalues show C is indefinite (and a
+    positive determinant of a 4x4 matrix does not imply definiteness).
+    """
+    A, _ = linear.state_space(car)
+    C = A + A.T
+    return {"C": C, "det": float(np.linalg.det(C)), "eigenvalues": np.linalg.eigvalsh(C)}
+
+
+def closed_loop_poles(car: QuarterCar, K: np.ndarray = PAPER_K) -> np.ndarray:
+    """Eigenvalues of ``A - B_fa K`` (state feedback through the actuator force)."""
+    A, B = linear.state_space(car)
+    return linear.sort_poles(np.linalg.eigvals(A - B[:, [0]] @ np.atleast_2d(K)))
+
+
+def routh_hurwitz(car: QuarterCar) -> dict:
+    """Coefficients and Hurwitz minors H1..H4 of det Z(s) at this car, and the verdict."""
+    coeffs = linear.characteristic_polynomial(car)
+    H = KA.hurwitz()(*car.as_tuple())
+    return {
+        "coefficients": coeffs,
+        "hurwitz": H,
+        "asymptotically_stable": bool(np.all(coeffs > 0) and np.all(H > 0)),
+    }

@@ -1,0 +1,232 @@
+"""Issue 3: modes, poles three ways, damping, stability, controllability, sensitivity."""
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg as sla
+import sympy as sp
+from conftest import cars
+from hypothesis import given
+
+from qcar_sym import QuarterCar, controllability, frequency, linear, modal, paper, sensitivity, stability
+from qcar_sym.derivation import analysis as X
+from qcar_sym.symbols import sym
+
+
+def _match(a, b):
+    """Max relative distance from each pole of a to the nearest of b, and back."""
+    a, b = np.asarray(a), np.asarray(b)
+    d = np.abs(a[:, None] - b[None, :]) / np.abs(b)[None, :]
+    return max(d.min(axis=1).max(), d.min(axis=0).max())
+
+
+@given(cars())
+def test_three_pole_methods_agree(car):
+    ref = np.linalg.eigvals(linear.state_space(car)[0])
+    for p in (
+        modal.poles_by_convolution(car)["poles"],
+        modal.poles_by_residue(car)["poles"],
+        modal.poles_by_generalised_eig(car)["poles"],
+    ):
+        assert _match(p, ref) < 1e-9
+
+
+def test_convolution_route_is_det_z_by_hand():
+    got = modal.poles_by_convolution(QuarterCar.paper())
+    np.testing.assert_allclose(got["C"], [6600, 372800, 44657000, 348800000, 1881000000])
+    np.testing.assert_allclose(got["e"], [1600**2, 2 * 1600 * 9000, 9000**2])
+    np.testing.assert_allclose(got["f"], [6600, 372800, 42097000, 3.2e8, 1.8e9])
+
+
+@given(cars())
+def test_modes_agree_with_a_direct_eigensolve(car):
+    M, _, K, _ = linear.matrices(car)
+    w2, v = np.linalg.eig(np.linalg.solve(M, K))
+    order = np.argsort(w2)
+    w, u = linear.modes(car)
+    np.testing.assert_allclose(w, np.sqrt(w2[order].real), rtol=1e-9)
+    np.testing.assert_allclose(u.T @ M @ u, np.eye(2), atol=1e-9)
+    for i in range(2):
+        vi = v[:, order[i]].real
+        cos = abs(vi @ u[:, i]) / np.linalg.norm(vi) / np.linalg.norm(u[:, i])
+        assert cos == pytest.approx(1.0, abs=1e-9)
+        assert u[np.argmax(np.abs(u[:, i])), i] > 0  # sign convention
+    from qcar_sym.kernels.analysis import natural_frequencies_squared
+
+    np.testing.assert_allclose(np.sqrt(natural_frequencies_squared()(*car.as_tuple())), w, rtol=1e-9)
+
+
+def test_generalised_eigenvectors_satisfy_the_quadratic_eigenproblem():
+    car = QuarterCar.paper()
+    M, C, K, _ = linear.matrices(car)
+    g = modal.poles_by_generalised_eig(car)
+    for lam, v in zip(g["poles"], g["vectors"].T, strict=True):
+        q = v[:2]
+        assert np.linalg.norm((M * lam**2 + C * lam + K) @ q) < 1e-9 * np.linalg.norm(K) * np.linalg.norm(q)
+        np.testing.assert_allclose(v[2:], lam * q, rtol=1e-9)
+
+
+def test_paper_residue_printout_is_the_flattened_numerator():
+    r = modal.poles_by_residue(QuarterCar.paper())
+    # direct term by hand: long division of 0.005 s^5 - 0.0303 s^4 + ... by the monic den
+    k1 = -0.0303030303 - 0.005 * 56.4848485
+    np.testing.assert_allclose(r["paper_k"], [0.005, k1], rtol=1e-8)
+    np.testing.assert_allclose(r["paper_r"][[2, 3]], [-7.1146 - 15.0873j, -7.1146 + 15.0873j], atol=1e-4)
+    # per-output residues reconstruct zk/fa: sum r/(s-p) at s = 2j
+    s0 = 2j
+    num, den = linear.transfer_function(QuarterCar.paper(), "zk/fa")
+    h = np.polyval(num, s0) / np.polyval(den, s0)
+    assert abs(np.sum(r["r_zk"] / (s0 - r["poles"])) - h) < 1e-12
+
+
+@given(cars())
+def test_lyapunov_p_is_positive_definite_for_damped_cars(car):
+    for Q in (np.eye(4), np.diag([1e4, 1e4, 1.0, 1.0])):
+        res = stability.lyapunov(car, Q)
+        A, _ = linear.state_space(car)
+        P = res["P"]
+        assert np.abs(A.T @ P + P @ A + Q).max() <= 1e-6 * np.abs(Q).max() * max(1.0, np.abs(P).max())
+        assert res["positive_definite"]
+        # independent: V = x^T P x decreases along trajectories, dV/dt = -x^T Q x
+        x = np.array([0.01, -0.02, 0.3, 0.1])
+        assert x @ (A.T @ P + P @ A) @ x < 0
+
+
+def test_lyapunov_rejects_bad_q():
+    with pytest.raises(ValueError, match="positive definite"):
+        stability.lyapunov(QuarterCar.paper(), -np.eye(4))
+
+
+def test_paper_lyapunov_c_is_a_plus_a_transpose_and_indefinite():
+    chk = stability.paper_lyapunov_check(QuarterCar.paper())
+    A, _ = linear.state_space(QuarterCar.paper())
+    assert chk["det"] == pytest.approx(7.0942e10, rel=1e-4)  # the printed "ans"
+    assert chk["eigenvalues"].min() < 0 < chk["eigenvalues"].max()
+    np.testing.assert_allclose(chk["C"][0, 2], 1 - 9000 / 200)
+
+
+def test_paper_state_feedback_poles():
+    p = stability.closed_loop_poles(QuarterCar.paper())
+    A, B = linear.state_space(QuarterCar.paper())
+    ref = control.ss(A - B[:, [0]] @ stability.PAPER_K, B[:, [0]], np.eye(4), 0).poles()
+    assert _match(p, ref) < 1e-10
+    np.testing.assert_allclose(sorted(p.real), [-24.3567, -24.3567, -3.8842, -3.8842], atol=1e-4)
+
+
+def test_routh_hurwitz_minors_by_hand():
+    m1, m2, cs, k1, k2 = (sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
+    H = X.hurwitz_determinants()
+    # by hand: H2 = a3 a2 - a4 a1 = cs (k2 m1^2 + (m1+m2)^2 k1); H3 = a1 H2 - a3^2 a0
+    assert sp.expand(H[1] - cs * (k2 * m1**2 + (m1 + m2) ** 2 * k1)) == 0
+    assert sp.expand(H[2] - cs**2 * k2**2 * m1**2) == 0
+    # SymPy proof: with positive symbols every condition is positive
+    for name, cond in X.stability_proof().items():
+        assert cond.is_positive, name
+
+
+@given(cars())
+def test_routh_hurwitz_matches_numeric_poles(car):
+    for c in (car, car.replace(cs=0.0)):
+        rh = stability.routh_hurwitz(c)["asymptotically_stable"]
+        p = np.linalg.eigvals(linear.state_space(c)[0])
+        assert rh == bool(np.all(p.real < -1e-9 * np.abs(p).max()))
+
+
+@given(cars())
+def test_controllability_and_observability(car):
+    A, B = linear.state_space(car)
+    res = controllability.physical(car, "fa", "zk")
+    np.testing.assert_allclose(res["Qc"], control.ctrb(A, B[:, [0]]), rtol=1e-12)
+    np.testing.assert_allclose(res["Qo"], control.obsv(A, np.eye(4)[:1]), rtol=1e-12)
+    assert res["rank_Qc"] == 4 and res["rank_Qo"] == 4
+    np.testing.assert_allclose(res["det_Qc"], np.linalg.det(res["Qc"]), rtol=1e-6)
+    np.testing.assert_allclose(res["det_Qo"], np.linalg.det(res["Qo"]), rtol=1e-6)
+
+
+def test_rank_lost_only_on_the_boundary():
+    m1, m2, cs, k1, k2 = (sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
+    assert sp.simplify(X.ctrb_det("fa") + k2**2 / (m1**2 * m2**4)) == 0
+    assert sp.simplify(X.obsv_det("zk") + (cs**2 * k2 + k1**2 * m2) / (m1**2 * m2)) == 0
+    assert sp.simplify(X.ctrb_det("fa").subs(k2, 0)) == 0
+
+
+def test_matlab_ssdata_reproduces_the_printout_entries_by_hand():
+    num, den = paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"]
+    A, B, C, _ = controllability.matlab_ssdata(num, den)
+    a = np.array(den[1:]) / den[0]
+    np.testing.assert_allclose(A[0], [-a[0], -a[1] / 64, -a[2] / (64 * 32), -a[3] / (64 * 32 * 16)])
+    np.testing.assert_allclose(np.diag(A, -1), [64, 32, 16])
+    np.testing.assert_allclose(B.ravel(), [512, 0, 0, 0])
+    np.testing.assert_allclose(C.ravel()[2:], [416.1488, 0.0163], rtol=3e-3)
+    # invariant: same transfer function as the unscaled companion form
+    sys = control.ss(A, B, C, 0)
+    s0 = 3j
+    h = np.polyval(num, s0) / np.polyval(den, s0)
+    assert abs(sys(s0) - h) < 1e-9 * abs(h)
+
+
+@given(cars())
+def test_sensitivities_match_finite_differences(car):
+    from qcar_sym.symbols import PARAMETERS
+
+    und = sensitivity.undamped_log_sensitivity(car)
+    dam = sensitivity.damped_log_sensitivity(car)
+    rows0 = modal.modal_damping(car)
+    if any(abs(r.pole.imag) < 1e-6 * r.wn for r in rows0):
+        return  # overdamped mode: zeta of a real pair is not differentiable the same way
+    h = 1e-4  # central differences: truncation ~h^2, round-off ~1e-13/h
+    for j, name in enumerate(PARAMETERS):
+        up = car.replace(**{name: getattr(car, name) * (1 + h)})
+        dn = car.replace(**{name: getattr(car, name) * (1 - h)})
+        fd_w = (np.log(linear.modes(up)[0]) - np.log(linear.modes(dn)[0])) / (2 * h)
+        np.testing.assert_allclose(und[:, j], fd_w, atol=1e-6)
+        ru, rd = modal.modal_damping(up), modal.modal_damping(dn)
+        fd_wn = [(np.log(ru[i].wn) - np.log(rd[i].wn)) / (2 * h) for i in range(2)]
+        fd_z = [(np.log(ru[i].zeta) - np.log(rd[i].zeta)) / (2 * h) for i in range(2)]
+        np.testing.assert_allclose(dam["wn"][:, j], fd_wn, atol=1e-5)
+        np.testing.assert_allclose(dam["zeta"][:, j], fd_z, atol=1e-5)
+
+
+def test_resonance_peaks_match_a_fine_grid():
+    car = QuarterCar.paper()
+    for key in frequency.ROAD_RESPONSES:
+        w = np.geomspace(0.1, 200, 200_000)
+        mag, _ = frequency.frequency_response(car, key, w)
+        for wp, hp in frequency.resonance_peaks(car, key):
+            near = np.abs(np.log(w / wp)) < 0.05
+            assert hp >= mag[near].max() * (1 - 1e-12)
+            assert w[near][np.argmax(mag[near])] == pytest.approx(wp, rel=1e-3)
+
+
+def test_frequency_response_rejects_negative_frequency():
+    with pytest.raises(ValueError, match="w must be"):
+        frequency.frequency_response(QuarterCar.paper(), "zk/zr", [-1.0])
+
+
+def test_damping_table_routes():
+    t = modal.damping_table(QuarterCar.paper())
+    assert t[0]["paper"]["zeta"] == pytest.approx(0.592, abs=5e-4)  # eq. 10-11
+    assert t[0]["paper"]["wd"] == pytest.approx(5.28792, abs=5e-5)
+    assert t[0]["sdof"]["zeta"] == pytest.approx(1600 / (2 * np.sqrt(9000 * 200)))
+    assert t[1]["sdof"]["wn"] == pytest.approx(np.sqrt(200000 / 33))
+    # exact: zeta = -Re p/|p| of the eigenvalues of A
+    p = np.linalg.eigvals(linear.state_space(QuarterCar.paper())[0])
+    p = p[p.imag > 0][np.argsort(np.abs(p[p.imag > 0]))]
+    np.testing.assert_allclose([t[i]["exact"]["zeta"] for i in range(2)], -p.real / np.abs(p))
+
+
+def test_overdamped_mode_is_reported_as_a_real_pair():
+    rows = modal.modal_damping(QuarterCar.paper().replace(cs=30000.0))
+    assert rows[0].wd == 0.0 and rows[0].zeta > 1
+    p = np.linalg.eigvals(linear.state_space(QuarterCar.paper().replace(cs=30000.0))[0])
+    real = np.sort(p.real[np.abs(p.imag) < 1e-9])[::-1]  # the two real poles
+    assert len(real) == 2
+    assert rows[0].wn ** 2 == pytest.approx(real[0] * real[1], rel=1e-9)
+    assert rows[0].zeta == pytest.approx(-(real[0] + real[1]) / (2 * rows[0].wn), rel=1e-9)
+
+
+def test_generalised_eig_matches_scipy_direct():
+    car = QuarterCar.paper()
+    g = modal.poles_by_generalised_eig(car)
+    w = sla.eigvals(g["A"], g["B"])
+    assert _match(g["poles"], w) < 1e-12
