@@ -16,6 +16,7 @@ from .params import QuarterCar
 
 __all__ = [
     "DampingRow",
+    "pole_set_distance",
     "damping_table",
     "matlab_normalise",
     "modal_damping",
@@ -76,6 +77,13 @@ def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
         "r_zk": r_zk[order_zk],
         "r_zp": r_zp[order_zk],
     }
+
+
+def pole_set_distance(a, b) -> float:
+    """Largest relative distance from a pole of one set to the nearest pole of the other."""
+    a, b = np.asarray(a, dtype=complex), np.asarray(b, dtype=complex)
+    d = np.abs(a[:, None] - b[None, :]) / np.abs(b)[None, :]
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
 
 
 def _order(p):

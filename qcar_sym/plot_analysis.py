@@ -48,15 +48,13 @@ def bode_magnitude(ax, car: QuarterCar, key: str, w=None, label=None) -> tuple[n
     return w, mag
 
 
-def sweep_lines(ax, result: dict, quantity: str, name: str) -> None:
-    """Relative change of ``quantity`` ('w', 'wn' or 'zeta') of both modes in a sweep."""
+def sweep_lines(ax, result: dict, quantity: str, name: str, modes=(1, 2)) -> None:
+    """Relative change [%] of ``quantity`` ('w', 'wn' or 'zeta') per mode in a sweep."""
     base = result[quantity][len(result["factor"]) // 2]
-    for i in range(2):
-        _ = ax.plot(
-            100 * (result["factor"] - 1),
-            100 * (result[quantity][:, i] / base[i] - 1),
-            label=f"{name}: mode {i + 1}",
-        )
+    for m in modes:
+        i = m - 1
+        label = name if len(modes) == 1 else f"{name}: mode {m}"
+        _ = ax.plot(100 * (result["factor"] - 1), 100 * (result[quantity][:, i] / base[i] - 1), label=label)
     ax.set_xlabel("parameter change [%]")
     ax.set_ylabel(f"change of {quantity} [%]")
     ax.grid(True, alpha=0.3)

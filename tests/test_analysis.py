@@ -14,10 +14,16 @@ from qcar_sym.symbols import sym
 
 
 def _match(a, b):
-    """Max relative distance from each pole of a to the nearest of b, and back."""
+    """Max relative distance from each pole of a to the nearest of b, and back (by hand)."""
     a, b = np.asarray(a), np.asarray(b)
     d = np.abs(a[:, None] - b[None, :]) / np.abs(b)[None, :]
     return max(d.min(axis=1).max(), d.min(axis=0).max())
+
+
+def test_pole_set_distance_is_order_free():
+    a = np.array([-1 + 2j, -1 - 2j, -3 + 0j])
+    assert modal.pole_set_distance(a, a[::-1]) == 0.0
+    assert modal.pole_set_distance(a, a * (1 + 1e-6)) == pytest.approx(1e-6 / (1 + 1e-6))
 
 
 @given(cars())

@@ -64,3 +64,13 @@ def test_notebooks_are_numbered_executed_and_open_with_objectives():
             assert "np.random.seed" not in src and "default_rng()" not in src, f"{nb.name}: seeded rng only"
             for out in c.get("outputs", []):
                 assert out["output_type"] != "error", nb.name
+
+
+def test_course_table_names_exactly_the_notebooks():
+    from qcar_sym.course import COURSE
+
+    on_disk = sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb"))
+    assert [name for name, _ in COURSE] == on_disk
+    readme = (ROOT / "README.md").read_text()
+    for name, _ in COURSE:
+        assert f"`{name}`" in readme, f"README does not list {name}"

@@ -1,0 +1,30 @@
+"""The notebook sequence of the course, in teaching order (file name, one line each).
+
+Notebook 00, the README and the HTML book read this table; ``tests/test_repo.py``
+checks that it names exactly the notebooks in ``notebooks/``.
+"""
+
+from __future__ import annotations
+
+__all__ = ["COURSE"]
+
+COURSE: tuple[tuple[str, str], ...] = (
+    ("00-overview.ipynb", "what the course covers, the symbol table, how to run it"),
+    (
+        "01-equations-of-motion.ipynb",
+        "free bodies -> EOM -> M, C, K -> state space -> Laplace matrix -> eq. 25, printed equations checked",
+    ),
+    (
+        "02-modes-and-poles.ipynb",
+        "eig(K, M) modes, poles three ways (conv, ss2tf/residue, eig(A, B)), damping vs eq. 10-17",
+    ),
+    (
+        "03-stability-controllability-observability.ipynb",
+        "Lyapunov, eig(A - BK), Routh-Hurwitz proof for all positive parameters, ctrb/obsv, MATLAB's ssdata",
+    ),
+    ("04-frequency-response.ipynb", "magnitude and phase of five road responses (Fig. 4), resonance peaks"),
+    (
+        "05-parametric-sensitivity.ipynb",
+        "symbolic and normalised sensitivities, +/-30 % sweeps, the 'mass is very sensitive' claim",
+    ),
+)
