@@ -21,7 +21,8 @@ def test_schema(rows):
 
 def test_within_printed_rule():
     assert within_printed("6.5612", 6.56116904)
-    assert not within_printed("1.04425", 6.5612 / (2 * np.pi))
+    assert within_printed("1.04425", 6.5612 / (2 * np.pi))
+    assert not within_printed("1.04425", 6.56116904 / (2 * np.pi))
     assert within_printed("7.0942e+10", 7.09423e10)
     assert as_printed(1.23456, "0.5963") == "1.2346"
 
@@ -39,6 +40,7 @@ def test_numbers_recomputed_by_hand(rows):
     assert rows["eq10-zeta1"]["ours"] == pytest.approx(-p1.real / abs(p1), abs=1e-4)
     assert rows["eq10-wd1"]["ours"] == pytest.approx(abs(p1.imag), abs=1e-4)
     assert rows["eq15-wn2"]["ours"] == pytest.approx(np.sqrt(200000 / 33), abs=1e-4)
+    assert rows["eq14-f1"]["status"] == "reproduced"  # 6.5612/(2 pi) from the printed w1
     # det(A + A^T) with A typed from eq. 22
     A = np.array(
         [[0, 0, 1, 0], [0, 0, 0, 1], [-45, 45, -8, 8], [9000 / 33, -209000 / 33, 1600 / 33, -1600 / 33]]

@@ -263,9 +263,10 @@ def rows() -> list[dict]:
             "f1 = w1/(2 pi) [Hz]",
             e["eq14_f1"],
             w[0] / (2 * np.pi),
-            "Undamped w1 in Hz.",
-            "6.5612/(2 pi) = 1.04424: the printed last digit is one unit off.",
+            "1.04425 is 6.5612/(2 pi) from the printed (rounded) w1; the unrounded w1 gives 1.044242.",
+            "differs from w1/(2 pi).",
             f"{NB2} sec. 5",
+            ok=within_printed(e["eq14_f1"], float(paper.EQ10_17["eq12_wn1"]) / (2 * np.pi)),
         ),
         _num(
             "eq14-f2",
