@@ -27,7 +27,10 @@ COURSE: tuple[tuple[str, str], ...] = (
         "05-parametric-sensitivity.ipynb",
         "symbolic and normalised sensitivities, +/-30 % sweeps, the 'mass is very sensitive' claim",
     ),
-    ("08-fuzzy-controller.ipynb", "the paper's FLC: sets, Fig. 9 rules, control surfaces, scikit-fuzzy oracle"),
+    (
+        "08-fuzzy-controller.ipynb",
+        "the paper's FLC: sets, Fig. 9 rules, control surfaces, scikit-fuzzy oracle",
+    ),
     (
         "09-active-suspension-simulation.ipynb",
         "closed loop on bump/step/sine/ISO 8608, metrics, Wk, tuning, passive/fuzzy/skyhook/LQR",
