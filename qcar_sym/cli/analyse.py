@@ -1,6 +1,12 @@
 """``analyse``: analysis of one car as text or one JSON object (``--json``).
 
-The JSON keys are a public contract (README): add, never rename.
+The JSON keys are a public contract (README): add, never rename.  ``rms`` holds the
+stationary RMS responses on a random road (sec. 10): ``{"exact": {...}, "paper": {...}}``
+with keys ``body_acc_m_s2``, ``suspension_travel_m``, ``tyre_load_ratio``, at the road
+of ``--road-coefficient R`` (default 6.5e-6, the paper's) or ``--road iso8608:A..H`` and
+``--speed V`` (default 40 m/s); ``road`` states that road (intensity q = pi R V [m^2/s]).
+An undamped car (cs = 0) has no stationary RMS: ``rms`` is null, or an error (exit 2)
+when a road was asked for explicitly.
 """
 
 from __future__ import annotations
@@ -12,12 +18,42 @@ from .common import add_car_options, car_from_args
 ORDER = 20
 
 
+def _road(args) -> dict:
+    from .. import road
+    from ..rms import intensity
+
+    if args.road is not None and args.road_coefficient is not None:
+        raise ValueError("give either --road or --road-coefficient, not both")
+    if args.road is not None:
+        gq = road.parse_road(args.road)
+        q = intensity(args.speed, gq_n0=gq)
+        return {"q_m2_s": q, "speed_m_s": args.speed, "road": args.road, "gq_n0_m3": gq}
+    r = road.PAPER_R if args.road_coefficient is None else args.road_coefficient
+    q = intensity(args.speed, road_coefficient=r)
+    return {
+        "q_m2_s": q,
+        "speed_m_s": args.speed,
+        "road_coefficient_m": r,
+        "gq_n0_m3": road.gq_from_coefficient(r),
+    }
+
+
 def run(args) -> int:
+    from ..rms import rms_json
     from ..summary import analyse, report_text
 
     car = car_from_args(args)
     if args.json:
-        print(json.dumps(analyse(car), indent=2))
+        out = analyse(car)
+        road_info = _road(args)  # validates --road, --road-coefficient and --speed
+        if car.cs > 0:
+            out["rms"] = rms_json(car, road_info["q_m2_s"])
+        elif args.road is not None or args.road_coefficient is not None:
+            raise ValueError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
+        else:
+            out["rms"] = None  # no stationary variance without damping
+        out["road"] = road_info
+        print(json.dumps(out, indent=2))
     else:
         print(report_text(car))
     return 0
@@ -27,9 +63,18 @@ def register(sub) -> None:
     p = sub.add_parser(
         "analyse",
         help="analysis of one car (text, or one JSON object with --json)",
-        description="Analysis of one car; --json prints one JSON object.",
-        epilog="example: python -m qcar_sym analyse --json --m1 250",
+        description="Analysis of one car; --json prints one JSON object (with RMS on a random road).",
+        epilog="example: python -m qcar_sym analyse --json --road iso8608:C --speed 20",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    g = p.add_argument_group("random road (sec. 10; RMS in the JSON key 'rms')")
+    g.add_argument(
+        "--road-coefficient",
+        type=float,
+        metavar="R",
+        help="paper's irregularity coefficient R [m] in pi R V (default 6.5e-6)",
+    )
+    g.add_argument("--road", metavar="iso8608:C", help="ISO 8608 road class A..H instead of R")
+    g.add_argument("--speed", type=float, default=40.0, metavar="V", help="vehicle speed [m/s] (default 40)")
     add_car_options(p)
     p.set_defaults(func=run)

@@ -1,0 +1,121 @@
+"""Exact stationary RMS under white road velocity (paper sec. 10, the corrected eq. 29-31).
+
+Pure SymPy, cached, nothing derived at import.  The road velocity ``zr'`` is white noise
+of intensity q [m^2/s] (``E[zr'(t) zr'(t+tau)] = q delta(tau)``; q = pi R V, see
+:mod:`qcar_sym.road`).  With the state ``xi = (zk - zr, zp - zr, zk', zp')`` the model is
+``xi' = A xi + b zr'`` with the *same* A as :func:`qcar_sym.derivation.state_space`
+(a rigid translation of the car loads no spring), ``b = (-1, -1, 0, 0)``, and A is
+Hurwitz for cs > 0.  The stationary covariance solves the Lyapunov equation
+``A P + P A^T + q b b^T = 0`` and each variance is ``c P c^T`` (the H2 norm squared times q).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from ..symbols import parameter_symbols
+from . import state_space, state_space_outputs
+
+__all__ = [
+    "RMS_OUTPUTS",
+    "covariance",
+    "g",
+    "gradient",
+    "q",
+    "rms",
+    "road_velocity_model",
+    "unit_variance",
+    "variance",
+]
+
+#: Intensity of the white road velocity [m^2/s] and gravity [m/s^2] (kernel arguments
+#: after the five parameters, in this order).
+q = sp.Symbol("q", positive=True)
+g = sp.Symbol("g", positive=True)
+#: RMS outputs: body acceleration [m/s^2], suspension working space zk - zp [m] and
+#: dynamic tyre load over static weight k2 (zr - zp) / ((m1 + m2) g) [-].
+RMS_OUTPUTS = ("body_acc", "suspension_travel", "tyre_load_ratio")
+_SOURCE = {"body_acc": "body_acc", "suspension_travel": "suspension_travel", "tyre_load_ratio": "tyre_force"}
+
+
+def _check(name: str) -> None:
+    if name not in RMS_OUTPUTS:
+        raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(RMS_OUTPUTS)}")
+
+
+@cache
+def road_velocity_model() -> tuple[sp.Matrix, sp.Matrix, dict[str, sp.Matrix]]:
+    """``(A, b, {output: c})`` of ``xi' = A xi + b zr'``, ``y = c xi`` (checked identities)."""
+    A, B = state_space()
+    bz = B[:, 1]
+    shift = sp.Matrix([1, 1, 0, 0])  # xi = x - shift * zr
+    if any(sp.simplify(e) != 0 for e in A * shift + bz):
+        raise AssertionError("a rigid translation of the car should load no spring")
+    b = sp.Matrix([-1, -1, 0, 0])
+    rows = {}
+    for name in RMS_OUTPUTS:
+        C, Dm = state_space_outputs(_SOURCE[name])
+        if sp.simplify((C * shift)[0] + Dm[0, 1]) != 0:
+            raise AssertionError(f"output {name} should depend on relative coordinates only")
+        rows[name] = C  # the passive car: fa = 0
+    return A, b, rows
+
+
+@cache
+def covariance() -> sp.Matrix:
+    """Stationary covariance P of xi for unit intensity (q = 1): ``A P + P A^T + b b^T = 0``."""
+    A, b, _ = road_velocity_model()
+    unknowns = {}
+    P = sp.zeros(4, 4)
+    for i in range(4):
+        for j in range(i, 4):
+            unknowns[i, j] = sp.Symbol(f"p{i}{j}")
+            P[i, j] = P[j, i] = unknowns[i, j]
+    L = A * P + P * A.T + b * b.T
+    eqs = [L[i, j] for i in range(4) for j in range(i, 4)]
+    (sol,) = sp.linsolve(eqs, list(unknowns.values()))
+    return P.subs(dict(zip(unknowns.values(), sol, strict=True))).applyfunc(sp.factor)
+
+
+@cache
+def unit_variance(name: str) -> sp.Expr:
+    """Variance per unit road-velocity intensity, ``sigma^2 / q`` (tyre force in N^2 s/m^2)."""
+    _check(name)
+    _, _, rows = road_velocity_model()
+    c = rows[name]
+    return sp.factor(sp.simplify((c * covariance() * c.T)[0]))
+
+
+@cache
+def variance(name: str) -> sp.Expr:
+    """Exact variance in (m1, m2, cs, k1, k2, q, g); tyre load divided by ((m1 + m2) g)^2."""
+    v = q * unit_variance(name)
+    if name == "tyre_load_ratio":
+        m1, m2 = parameter_symbols()[:2]
+        v = v / ((m1 + m2) * g) ** 2
+    return v
+
+
+@cache
+def rms(name: str) -> sp.Expr:
+    """Exact RMS ``sqrt(variance)`` (m/s^2, m, or dimensionless)."""
+    return sp.sqrt(variance(name))
+
+
+@cache
+def gradient(name: str, paper: bool = False) -> tuple[sp.Expr, ...]:
+    """Exact ``d rms / d p`` for p in (m1, m2, cs, k1, k2): ``(d var / d p) / (2 rms)``.
+
+    ``paper=True`` differentiates the paper's printed formula (eq. 29-31 with
+    ``pi R V = q``, :func:`qcar_sym.paper_rms.variance_in_q`) instead.
+    """
+    if paper:
+        from ..paper_rms import variance_in_q
+
+        v = variance_in_q(name)
+    else:
+        v = variance(name)
+    root = sp.sqrt(v)
+    return tuple(sp.simplify(sp.diff(v, p) / 2) / root for p in parameter_symbols())

@@ -1,0 +1,313 @@
+"""Design optimisation of eq. 32-33: minimise RMS body acceleration under RMS constraints.
+
+Design variables are the five parameters (:data:`qcar_sym.symbols.PARAMETERS` order,
+SI).  Constraints (eq. 33): RMS dynamic tyre load / static weight <= a = 0.5, RMS
+suspension working space <= b = 0.05 m, and the printed bounds.  :func:`sqp` runs
+``scipy.optimize.minimize(method="SLSQP")`` on variables scaled to [0, 1] with the exact
+SymPy gradients (:mod:`qcar_sym.kernels.rms`); :func:`ga` runs pymoo's GA (seeded).
+Both record a convergence history.  The objective and the constraints can each be the
+exact RMS or the paper's printed formula (``"exact"`` / ``"paper"``).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import paper_rms
+from .rms import GRAVITY, intensity
+from .symbols import PARAMETERS
+
+__all__ = ["BOUNDS", "LIMITS", "Problem", "Result", "ga", "kkt", "sqp"]
+
+#: Eq. 33 bounds as printed, [lower, upper] per parameter (SI).
+BOUNDS: dict[str, tuple[float, float]] = {
+    n: (float(lo), float(hi)) for n, (lo, hi) in paper_rms.EQ33_BOUNDS.items()
+}
+#: Eq. 33 constraint limits: a on the tyre-load ratio [-], b on the working space [m].
+LIMITS = {"a": float(paper_rms.EQ33_LIMITS["a"]), "b": float(paper_rms.EQ33_LIMITS["b"])}
+_VARIANTS = ("exact", "paper")
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Eq. 32-33 at white road-velocity intensity q [m^2/s] (default pi R V, R = 6.5e-6, V = 40).
+
+    ``objective`` / ``constraints``: ``"exact"`` or ``"paper"`` (eq. 29-31 as printed).
+    ``bounds``: {name: (lower, upper)} for all five parameters.
+    """
+
+    objective: str = "exact"
+    constraints: str = "exact"
+    q: float = field(default_factory=intensity)
+    a: float = LIMITS["a"]
+    b: float = LIMITS["b"]
+    bounds: dict = field(default_factory=lambda: dict(BOUNDS))
+    g: float = GRAVITY
+
+    def __post_init__(self) -> None:
+        for name in ("objective", "constraints"):
+            if getattr(self, name) not in _VARIANTS:
+                raise ValueError(
+                    f"{name} = {getattr(self, name)!r} is unknown: {name} must be exact or paper"
+                )
+        if set(self.bounds) != set(PARAMETERS):
+            raise ValueError(f"bounds must give (lower, upper) for each of {', '.join(PARAMETERS)}")
+        for n, (lo, hi) in self.bounds.items():
+            if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
+                raise ValueError(f"bounds of {n} = ({lo}, {hi}) are out of range: need 0 < lower < upper")
+        for name in ("q", "a", "b"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} = {v!r} is out of range: {name} must be > 0, finite")
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([self.bounds[n][0] for n in PARAMETERS])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([self.bounds[n][1] for n in PARAMETERS])
+
+    def evaluate(self, p):
+        """Objective (...,), constraints (..., 2) as ``(tyre / a - 1, travel / b - 1) <= 0``,
+        and their gradients (..., 5) and (..., 2, 5) with respect to the parameters."""
+        from .kernels.rms import rms_and_gradient
+
+        p = np.asarray(p, dtype=float)
+        args = (*np.moveaxis(p, -1, 0), self.q, self.g)
+        fv, fj = rms_and_gradient(self.objective)(*args)
+        cv, cj = (fv, fj) if self.constraints == self.objective else rms_and_gradient(self.constraints)(*args)
+        lim = np.array([self.a, self.b])
+        c = cv[..., [2, 1]] / lim - 1.0
+        dc = cj[..., [2, 1], :] / lim[:, None]
+        return fv[..., 0], c, fj[..., 0, :], dc
+
+    def rms(self, p) -> dict[str, float]:
+        """Exact RMS of all three outputs at one design (for reporting)."""
+        from .rms import rms_batch
+
+        vals = rms_batch(*np.asarray(p, dtype=float), self.q, "exact", self.g)
+        return {
+            "body_acc": float(vals[0]),
+            "suspension_travel": float(vals[1]),
+            "tyre_load_ratio": float(vals[2]),
+        }
+
+
+@dataclass
+class Result:
+    """Outcome of one optimisation run (SI; ``x`` keyed by parameter name)."""
+
+    method: str
+    x: dict[str, float]
+    objective: float
+    constraints: dict[str, float]
+    rms: dict[str, float]
+    history: list[float]
+    nit: int
+    nfev: int
+    njev: int
+    success: bool
+    message: str
+    seconds: float
+    active: list[str] = field(default_factory=list)
+    kkt: dict | None = None
+
+    def as_dict(self) -> dict:
+        """JSON-ready dict (the CLI's ``optimise --json``)."""
+        return {
+            "method": self.method,
+            "x": self.x,
+            "objective": self.objective,
+            "constraints": self.constraints,
+            "rms": self.rms,
+            "history_length": len(self.history),
+            "nit": self.nit,
+            "nfev": self.nfev,
+            "njev": self.njev,
+            "success": self.success,
+            "message": self.message,
+            "active": self.active,
+            "kkt": self.kkt,
+        }
+
+
+def _constraint_dict(c) -> dict[str, float]:
+    return {"tyre_load_ratio/a - 1": float(c[0]), "suspension_travel/b - 1": float(c[1])}
+
+
+def kkt(problem: Problem, p, tol: float = 1e-6) -> tuple[list[str], dict]:
+    """Active set and a KKT check at p (scaled variables, non-negative least squares).
+
+    Returns ``(active, {"multipliers": {...}, "stationarity": r})`` with r the norm of
+    ``grad f + sum(lambda_i grad g_i)`` over the norm of ``grad f`` (0 at a KKT point).
+    """
+    from scipy.optimize import nnls
+
+    lo, hi = problem.lower, problem.upper
+    span = hi - lo
+    z = (np.asarray(p, dtype=float) - lo) / span
+    f, c, df, dc = problem.evaluate(p)
+    gf = df * span
+    names, cols = [], []
+    for i, n in enumerate(PARAMETERS):
+        if z[i] <= tol:
+            names.append(f"{n} >= lower")
+            cols.append(-np.eye(5)[i])
+        elif z[i] >= 1 - tol:
+            names.append(f"{n} <= upper")
+            cols.append(np.eye(5)[i])
+    for j, n in enumerate(("tyre_load_ratio <= a", "suspension_travel <= b")):
+        if c[j] >= -tol:
+            names.append(n)
+            cols.append(dc[j] * span)
+    if cols:
+        lam, res = nnls(np.array(cols).T, -gf)
+    else:
+        lam, res = np.zeros(0), float(np.linalg.norm(gf))
+    return names, {
+        "multipliers": {n: float(v) for n, v in zip(names, lam, strict=True)},
+        "stationarity": float(res / max(np.linalg.norm(gf), 1e-300)),
+    }
+
+
+def sqp(
+    problem: Problem,
+    x0=None,
+    *,
+    scaled: bool = True,
+    gradient: str = "exact",
+    maxiter: int = 200,
+    ftol: float = 1e-12,
+) -> Result:
+    """SLSQP on eq. 32-33 (``scipy.optimize.minimize``).
+
+    ``x0`` in SI, default the middle of the bounds (SLSQP clips a start outside them);
+    ``scaled``: variables mapped to [0, 1] (``False``: raw SI variables, which stalls);
+    ``gradient``: ``"exact"`` (lambdified SymPy) or ``"fd"`` (SLSQP's finite differences).
+    """
+    from scipy.optimize import minimize
+
+    if gradient not in ("exact", "fd"):
+        raise ValueError(f"gradient = {gradient!r} is unknown: gradient must be exact or fd")
+    lo, hi = problem.lower, problem.upper
+    span = hi - lo if scaled else np.ones(5)
+    shift = lo if scaled else np.zeros(5)
+    x0 = 0.5 * (lo + hi) if x0 is None else np.asarray(x0, dtype=float)
+    to_p = lambda z: shift + span * np.asarray(z)  # noqa: E731
+    counts = {"f": 0, "g": 0}
+
+    def fun(z):
+        counts["f"] += 1
+        return float(problem.evaluate(to_p(z))[0])
+
+    def jac(z):
+        counts["g"] += 1
+        return problem.evaluate(to_p(z))[2] * span
+
+    def cfun(z):
+        return -problem.evaluate(to_p(z))[1]
+
+    def cjac(z):
+        return -problem.evaluate(to_p(z))[3] * span
+
+    history = [fun((x0 - shift) / span)]
+    counts["f"] = 0
+    cons = {"type": "ineq", "fun": cfun}
+    if gradient == "exact":
+        cons["jac"] = cjac
+    t0 = time.perf_counter()
+    res = minimize(
+        fun,
+        (x0 - shift) / span,
+        method="SLSQP",
+        jac=jac if gradient == "exact" else None,
+        bounds=list(zip((lo - shift) / span, (hi - shift) / span, strict=True)),
+        constraints=[cons],
+        callback=lambda zk: history.append(float(problem.evaluate(to_p(zk))[0])),
+        options={"maxiter": maxiter, "ftol": ftol},
+    )
+    seconds = time.perf_counter() - t0
+    p = np.clip(to_p(res.x), lo, hi)
+    f, c, _, _ = problem.evaluate(p)
+    active, check = kkt(problem, p)
+    return Result(
+        method=f"sqp ({'scaled' if scaled else 'unscaled'}, {gradient} gradient)",
+        x={n: float(v) for n, v in zip(PARAMETERS, p, strict=True)},
+        objective=float(f),
+        constraints=_constraint_dict(c),
+        rms=problem.rms(p),
+        history=history,
+        nit=int(res.nit),
+        nfev=int(res.nfev),
+        njev=int(res.get("njev", counts["g"])),
+        success=bool(res.success),
+        message=str(res.message),
+        seconds=seconds,
+        active=active,
+        kkt=check,
+    )
+
+
+def ga(problem: Problem, *, seed: int = 1, pop_size: int = 40, n_gen: int = 60) -> Result:
+    """pymoo's single-objective GA (SBX crossover, polynomial mutation, tournament) on eq. 32-33.
+
+    Constraints are handled by pymoo's feasibility-first comparison; the population is
+    evaluated in one vectorised kernel call per generation.  ``seed`` is passed to pymoo,
+    which seeds its own draws with it; the history is the best objective per generation.
+    """
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.core.callback import Callback
+    from pymoo.core.problem import Problem as PymooProblem
+    from pymoo.optimize import minimize
+
+    for name, v, least in (("pop_size", pop_size, 2), ("n_gen", n_gen, 1)):
+        if int(v) != v or v < least:
+            raise ValueError(f"{name} = {v!r} is out of range: {name} must be an integer >= {least}")
+
+    class _P(PymooProblem):
+        def __init__(self):
+            super().__init__(n_var=5, n_obj=1, n_ieq_constr=2, xl=problem.lower, xu=problem.upper)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            f, c, _, _ = problem.evaluate(x)
+            out["F"] = f[:, None]
+            out["G"] = c
+
+    class _History(Callback):
+        def __init__(self):
+            super().__init__()
+            self.best = []
+
+        def notify(self, algorithm):
+            self.best.append(float(algorithm.opt[0].F[0]))
+
+    cb = _History()
+    t0 = time.perf_counter()
+    res = minimize(
+        _P(), GA(pop_size=int(pop_size)), ("n_gen", int(n_gen)), seed=int(seed), callback=cb, verbose=False
+    )
+    seconds = time.perf_counter() - t0
+    best = res.opt[0]
+    p = np.asarray(best.X, dtype=float)
+    f, c, _, _ = problem.evaluate(p)
+    active, check = kkt(problem, p, tol=1e-3)
+    return Result(
+        method=f"ga (pymoo, pop {int(pop_size)}, {int(n_gen)} generations, seed {int(seed)})",
+        x={n: float(v) for n, v in zip(PARAMETERS, p, strict=True)},
+        objective=float(f),
+        constraints=_constraint_dict(c),
+        rms=problem.rms(p),
+        history=cb.best,
+        nit=int(res.algorithm.n_gen),
+        nfev=int(res.algorithm.evaluator.n_eval),
+        njev=0,
+        success=bool(np.all(c <= 0)),
+        message="feasible" if np.all(c <= 0) else "no feasible design found",
+        seconds=seconds,
+        active=active,
+        kkt=check,
+    )

@@ -1,0 +1,232 @@
+"""Stationary RMS responses of a car on a random road (sec. 10, eq. 29-31), and checks.
+
+:func:`rms` / :func:`rms_batch` evaluate the lambdified exact (Lyapunov) or printed
+(eq. 29-31) formulas.  Three independent numerical checks of the exact values:
+:func:`rms_by_quadrature` (``scipy.integrate`` of ``|H(jw)|^2`` times the road PSD),
+:func:`rms_by_control` (``control.norm(sys, 2)``) and :func:`rms_by_simulation`
+(time-domain response to synthesised road profiles).  SI units; the road enters
+through the white-velocity intensity q = pi R V (:mod:`qcar_sym.road`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import linear, road
+from .derivation.rms import RMS_OUTPUTS
+from .params import QuarterCar, check_arrays
+
+__all__ = [
+    "GRAVITY",
+    "JSON_KEYS",
+    "RMS_OUTPUTS",
+    "intensity",
+    "rms",
+    "rms_batch",
+    "rms_by_control",
+    "rms_by_quadrature",
+    "rms_by_simulation",
+    "rms_json",
+]
+
+#: Gravity [m/s^2] for the static weight (m1 + m2) g (the paper does not state it).
+GRAVITY = 9.81
+#: JSON key of each RMS output (``analyse --json``), units in the name.
+JSON_KEYS = {
+    "body_acc": "body_acc_m_s2",
+    "suspension_travel": "suspension_travel_m",
+    "tyre_load_ratio": "tyre_load_ratio",
+}
+_TF = {
+    "body_acc": "body_acc/zr",
+    "suspension_travel": "suspension_travel/zr",
+    "tyre_load_ratio": "tyre_force/zr",
+}
+
+
+def intensity(speed: float = road.PAPER_SPEED, road_coefficient: float | None = None, gq_n0=None) -> float:
+    """White road-velocity intensity q = pi R V [m^2/s] from R [m] or from Gq(n0) [m^3].
+
+    Exactly one of ``road_coefficient`` and ``gq_n0`` may be given (default: the paper's
+    R = 6.5e-6); ``speed`` V [m/s] > 0.
+    """
+    if road_coefficient is not None and gq_n0 is not None:
+        raise ValueError("give either road_coefficient R or gq_n0 (an ISO 8608 class), not both")
+    if gq_n0 is not None:
+        return road.velocity_intensity(gq_n0, speed)
+    r = road.PAPER_R if road_coefficient is None else road_coefficient
+    return road.velocity_intensity(road.gq_from_coefficient(r), speed)
+
+
+def _check_q(q) -> np.ndarray:
+    a = np.asarray(q, dtype=float)
+    if np.any(~np.isfinite(a) | (a <= 0)):
+        raise ValueError("road intensity q is out of range: q = pi R V must be > 0 m^2/s, finite")
+    return a
+
+
+def rms_batch(m1, m2, cs, k1, k2, q, variant: str = "exact", g: float = GRAVITY) -> np.ndarray:
+    """RMS (..., 3) of many designs in one call (order :data:`RMS_OUTPUTS`; eq. 29-31).
+
+    Parameters broadcast together (SI); ``cs`` must be > 0 (without damping the
+    response to white road velocity has no stationary variance).
+    """
+    from .kernels.rms import rms as kernel
+
+    arrays = check_arrays(m1=m1, m2=m2, cs=cs, k1=k1, k2=k2)
+    if np.any(arrays[2] <= 0):
+        raise ValueError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
+    return kernel(variant)(*arrays, _check_q(q), g)
+
+
+def rms(
+    car: QuarterCar, q: float | None = None, variant: str = "exact", g: float = GRAVITY
+) -> dict[str, float]:
+    """``{output: RMS}`` of one car at intensity q [m^2/s] (default: the paper's R, V = 40 m/s)."""
+    q = intensity() if q is None else q
+    vals = rms_batch(*car.as_tuple(), q, variant=variant, g=g)
+    return {n: float(v) for n, v in zip(RMS_OUTPUTS, vals, strict=True)}
+
+
+def rms_json(car: QuarterCar, q: float, g: float = GRAVITY) -> dict[str, dict[str, float]]:
+    """``{"exact": {...}, "paper": {...}}`` with the keys of :data:`JSON_KEYS`."""
+    return {v: {JSON_KEYS[n]: x for n, x in rms(car, q, variant=v, g=g).items()} for v in ("exact", "paper")}
+
+
+def _scale(name: str, car: QuarterCar, g: float) -> float:
+    return 1.0 / ((car.m1 + car.m2) * g) if name == "tyre_load_ratio" else 1.0
+
+
+def _positive_damping(car: QuarterCar) -> None:
+    if car.cs <= 0:
+        raise ValueError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
+
+
+def rms_by_quadrature(
+    car: QuarterCar, q: float, g: float = GRAVITY, w_max: float = np.inf
+) -> dict[str, float]:
+    """RMS from ``sigma^2 = (q / pi) int_0^w_max |H(jw) / (jw)|^2 dw`` (``scipy.integrate.quad``).
+
+    ``w_max`` [rad/s] (default infinity) gives the band-limited RMS, e.g. ``pi fs`` for a
+    road sampled at fs.
+
+    H is the transfer function from road elevation to the output (:mod:`qcar_sym.linear`),
+    so ``H / (jw)`` is the one from road velocity, whose two-sided PSD is q / (2 pi).
+    """
+    from scipy.integrate import quad
+
+    _positive_damping(car)
+    out = {}
+    poles = linear.poles(car)
+    for name in RMS_OUTPUTS:
+        num, den = linear.transfer_function(car, _TF[name])
+        num = np.trim_zeros(num, "f")
+        gain = _scale(name, car, g) * num[0] / den[0]
+        zeros = np.roots(num)
+
+        # factored form: accurate near lightly damped resonances, where polyval cancels
+        def f(w, gain=gain, zeros=zeros):
+            s = 1j * w
+            return abs(gain * np.prod(s - zeros) / np.prod(s - poles) / s) ** 2
+
+        edges = [e for e in _quadrature_edges(car) if e < w_max]
+        total = sum(
+            quad(f, a, b, limit=200, epsabs=0, epsrel=1e-10)[0]
+            for a, b in zip(edges[:-1], edges[1:], strict=True)
+        )
+        total += quad(f, edges[-1], w_max, limit=200, epsabs=0, epsrel=1e-10)[0]
+        out[name] = math.sqrt(q / math.pi * total)
+    return out
+
+
+def _quadrature_edges(car: QuarterCar) -> list[float]:
+    """Break points around each resonance: damped frequency +- geometric multiples of its half-width."""
+    pts = {0.0}
+    for p in linear.poles(car):
+        wd, hw = abs(p.imag), abs(p.real)
+        if wd == 0:
+            pts.update({hw / 10, hw, 10 * hw})
+            continue
+        k = hw * np.geomspace(1, 1e8, 17)  # offsets hw .. 1e8 hw, 3 per decade
+        pts.update(wd + k[k < 10 * wd])
+        pts.update(wd - k[k < wd])
+        pts.add(wd)
+    return sorted(x for x in pts if x >= 0)
+
+
+def rms_by_control(car: QuarterCar, q: float, g: float = GRAVITY) -> dict[str, float]:
+    """RMS from ``sqrt(q) * control.norm(sys, 2)`` of the road-velocity-to-output system."""
+    import control
+
+    _positive_damping(car)
+    A, B = linear.state_space(car)
+    # state (zk - zr, zp - zr, zk', zp') driven by zr': A unchanged, b = (-1, -1, 0, 0)
+    b = np.array([[-1.0], [-1.0], [0.0], [0.0]])
+    out = {}
+    for name, key in (("body_acc", "body_acc"), ("suspension_travel", "suspension_travel")):
+        C, _ = _output_row(car, key)
+        out[name] = math.sqrt(q) * float(control.norm(control.ss(A, b, C, 0.0), p=2))
+    C = car.k2 * np.array([[0.0, -1.0, 0.0, 0.0]]) * _scale("tyre_load_ratio", car, g)
+    out["tyre_load_ratio"] = math.sqrt(q) * float(control.norm(control.ss(A, b, C, 0.0), p=2))
+    return {n: out[n] for n in RMS_OUTPUTS}
+
+
+def _output_row(car: QuarterCar, key: str):
+    from . import kernels
+
+    return kernels.output_matrices(key)(*car.as_tuple())
+
+
+def rms_by_simulation(
+    car: QuarterCar,
+    gq_n0: float,
+    speed: float,
+    rng: np.random.Generator,
+    *,
+    runs: int = 8,
+    duration: float = 200.0,
+    fs: float = 400.0,
+    g: float = GRAVITY,
+) -> dict[str, tuple[float, float]]:
+    """RMS of time-domain responses to ``runs`` synthesised road profiles, with standard error.
+
+    Each run synthesises a Gaussian profile of eq. 28 (``road.synthesise_profile`` with
+    ``gaussian=True``, spatial band from
+    ``1 / (V duration)`` to the Nyquist frequency, so only frequencies the sample can hold
+    are cut), simulates the car with ``scipy.signal.lsim`` over two periods of the
+    (periodic) profile and keeps the second, stationary one.  Returns
+    ``{output: (rms, standard error of the rms)}``; the error is the spread of the runs
+    over sqrt(runs) (delta method: ``se(var) / (2 rms)``).  The road holds no
+    frequency above fs/2, so the estimate is of the band-limited variance: the exact
+    value minus ``(q / pi) int_{pi fs}^inf |H / (jw)|^2 dw`` (about
+    ``q k2^2 / (pi^2 fs)`` for the tyre force, whose H tends to k2).
+    """
+    from scipy import signal
+
+    _positive_damping(car)
+    if int(runs) < 2:
+        raise ValueError(f"runs = {runs!r} is out of range: runs must be >= 2 (for an error estimate)")
+    A, B = linear.state_space(car)
+    rows = []
+    for name in RMS_OUTPUTS:
+        key = "tyre_force" if name == "tyre_load_ratio" else name
+        C, Dm = _output_row(car, key)
+        c = _scale(name, car, g)
+        rows.append((C * c, Dm[:, [1]] * c))
+    Cs = np.vstack([r[0] for r in rows])
+    Ds = np.vstack([r[1] for r in rows])
+    sys = signal.StateSpace(A, B[:, [1]], Cs, Ds)
+    band = (1.0 / (speed * duration), 0.5 * fs / speed)
+    var = np.empty((int(runs), len(RMS_OUTPUTS)))
+    for i in range(int(runs)):
+        t, zr = road.synthesise_profile(gq_n0, speed, duration, fs, rng, band=band, gaussian=True)
+        n = t.size
+        tt = np.arange(2 * n) / fs
+        _, y, _ = signal.lsim(sys, np.concatenate([zr, zr]), tt)
+        var[i] = np.var(y[n:], axis=0)
+    mean = var.mean(axis=0)
+    se_var = var.std(axis=0, ddof=1) / math.sqrt(runs)
+    sig = np.sqrt(mean)
+    return {n: (float(s), float(e / (2 * s))) for n, s, e in zip(RMS_OUTPUTS, sig, se_var, strict=True)}
