@@ -28,6 +28,14 @@ COURSE: tuple[tuple[str, str], ...] = (
         "symbolic and normalised sensitivities, +/-30 % sweeps, the 'mass is very sensitive' claim",
     ),
     (
+        "06-random-road-and-rms.ipynb",
+        "eq. 28 and ISO 8608, white road velocity and R, seeded profiles, exact RMS with 3 cross-checks, eq. 29-31 term by term",
+    ),
+    (
+        "07-design-optimisation.ipynb",
+        "eq. 32-33 by SLSQP (scaled, exact gradients) and pymoo GA, Tab. 3 and sec. 13 confronted, road class and speed",
+    ),
+    (
         "08-fuzzy-controller.ipynb",
         "the paper's FLC: sets, Fig. 9 rules, control surfaces, scikit-fuzzy oracle",
     ),
