@@ -28,14 +28,58 @@ __all__ = [
 ]
 
 
+def _pair_sums(expr: sp.Expr) -> list[sp.Expr]:
+    """Sums of two symbols appearing in ``expr`` (e.g. ``m1 + m2``), in a fixed order."""
+    found = {
+        a
+        for a in sp.preorder_traversal(expr)
+        if a.is_Add and len(a.args) == 2 and all(x.is_Symbol for x in a.args)
+    }
+    return sorted(found, key=str)
+
+
+def _cheapest_polynomial(expr: sp.Expr, sums=()) -> sp.Expr:
+    """Fewest operations among expanded, factored and Horner forms of a polynomial.
+
+    For each two-symbol sum ``x + y`` in ``sums`` the polynomial is also rewritten in
+    ``S = x + y`` (eliminating y) before Horner's scheme; ``S`` is one shared
+    subexpression for ``cse``, so it is counted once.
+    """
+    syms = sorted(expr.free_symbols, key=str)
+    forms = [(sp.count_ops(expr), expr), (sp.count_ops(sp.factor(expr)), sp.factor(expr))]
+    if syms and expr.is_polynomial(*syms):
+        expanded = sp.expand(expr)
+        for h in [sp.horner(expanded), *(sp.horner(expanded, wrt=x) for x in syms)]:
+            forms.append((sp.count_ops(h), h))
+        for total in sums:
+            x, y = total.args
+            S = sp.Dummy("S")
+            e2 = sp.expand(expanded.subs(y, S - x))
+            for h in [sp.horner(e2), *(sp.horner(e2, wrt=v) for v in sorted(e2.free_symbols, key=str))]:
+                forms.append((sp.count_ops(h) + 1, h.subs(S, total)))
+    return min(forms, key=lambda f: f[0])[1]
+
+
 def _cheapest(expr: sp.Expr) -> sp.Expr:
-    """The form with fewest operations among expanded, factored and Horner forms."""
-    forms = [expr]
-    if expr.free_symbols:
-        forms.append(sp.factor(expr))
-        if expr.is_polynomial(*expr.free_symbols):
-            forms.append(sp.horner(sp.expand(expr)))
-    return min(forms, key=lambda e: (sp.count_ops(e), forms.index(e)))
+    """An equivalent form with few operations (polynomials and rational functions).
+
+    Rational functions are put over one denominator and numerator and denominator are
+    minimised separately; ``sqrt`` of such a function stays one square root (SymPy
+    would otherwise split it over the positive symbols into several).
+    """
+    if not expr.free_symbols:
+        return expr
+    syms = sorted(expr.free_symbols, key=str)
+    sums = _pair_sums(expr)
+    if expr.is_polynomial(*syms):
+        return _cheapest_polynomial(expr, sums)
+    if expr.is_rational_function(*syms):
+        num, den = sp.fraction(sp.together(expr))
+        cand = _cheapest_polynomial(num, sums) / _cheapest_polynomial(den, sums)
+        return min([expr, sp.factor(expr), cand], key=sp.count_ops)
+    if isinstance(expr, sp.Pow) and expr.exp == sp.S.Half and expr.base.is_rational_function(*syms):
+        return sp.Pow(_cheapest(expr.base), sp.S.Half, evaluate=False)
+    return expr
 
 
 def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None, dtype=float) -> Callable:
@@ -62,8 +106,10 @@ def lambdify_array(exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None, 
     def kernel(*values):
         if len(values) != len(args):
             raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(map(str, args))})")
-        arrays = np.broadcast_arrays(*(np.asarray(v, dtype=dtype) for v in values))
-        batch = arrays[0].shape
+        # Scalars stay scalars (NumPy broadcasts inside the generated code), so a
+        # scalar argument costs no array operations; results are broadcast on writing.
+        arrays = [np.asarray(v, dtype=dtype) for v in values]
+        batch = np.broadcast_shapes(*(a.shape for a in arrays))
         out = np.empty((n, *batch), dtype=dtype)
         for i, v in enumerate(f(*arrays)):
             out[i] = v

@@ -30,7 +30,8 @@ def _args():
 
 def _values(variant: str):
     if variant == "exact":
-        return [DR.rms(n) for n in DR.RMS_OUTPUTS]
+        # sqrt of the variance kept as one square root (see kernels._cheapest)
+        return [sp.Pow(sp.together(DR.variance(n)), sp.S.Half, evaluate=False) for n in DR.RMS_OUTPUTS]
     if variant == "paper":
         from ..paper_rms import variance_in_q
 
