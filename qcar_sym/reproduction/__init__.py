@@ -60,7 +60,11 @@ def as_printed(x: float, like: str) -> str:
 
 def all_rows() -> list[dict]:
     """Rows of every topic module, ordered by each module's ``ORDER`` (paper order)."""
-    mods = [importlib.import_module(f"{__name__}.{m.name}") for m in pkgutil.iter_modules(__path__)]
+    mods = [
+        importlib.import_module(f"{__name__}.{m.name}")
+        for m in pkgutil.iter_modules(__path__)
+        if m.name != "report"
+    ]
     mods.sort(key=lambda m: (getattr(m, "ORDER", 100), m.__name__))
     rows = []
     for m in mods:

@@ -1,0 +1,36 @@
+"""``reproduce``: every number and printed equation of the paper, recomputed and judged."""
+
+from __future__ import annotations
+
+import json
+
+ORDER = 5
+
+
+def run(args) -> int:
+    from ..reproduction.report import rows_in_paper_order, table_text, write
+
+    rows = rows_in_paper_order()
+    j, m = write(rows, args.out)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        print(table_text(rows))
+        print(f"wrote {j.as_posix()} and {m.as_posix()}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "reproduce",
+        help="the paper-reproduction table: every printed number and equation, recomputed and judged",
+        description=(
+            "Recompute every number and printed equation of the paper and give each a status "
+            "(reproduced, paper-error, not-reproducible) with a reason and the notebook that shows it. "
+            "Writes OUT/reproduction.json and OUT/reproduction.md atomically."
+        ),
+        epilog="example: python -m qcar_sym reproduce --json > reproduction.json",
+    )
+    p.add_argument("--json", action="store_true", help="print the rows as JSON instead of the table")
+    p.add_argument("--out", default="build", metavar="DIR", help="folder for the two files (default: build)")
+    p.set_defaults(func=run)
