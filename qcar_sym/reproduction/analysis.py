@@ -122,12 +122,8 @@ def rows() -> list[dict]:
             f"{NB2} sec. 4",
         )
     )
-    r_ok = all(
-        abs(a - b) <= 5e-5 + 1e-9
-        for a, b in zip(
-            sorted(paper.SEC3_RESIDUE["r"], key=abs), sorted(res["paper_r"], key=abs), strict=True
-        )
-    )
+    pr = np.array(paper.SEC3_RESIDUE["r"])
+    r_ok = bool(np.abs(pr[:, None] - res["paper_r"][None, :]).min(axis=1).max() <= 5e-5 + 1e-9)
     out.append(
         row(
             "sec3-residue",
