@@ -123,7 +123,8 @@ def rows() -> list[dict]:
         )
     )
     pr = np.array(paper.SEC3_RESIDUE["r"])
-    r_ok = bool(np.abs(pr[:, None] - res["paper_r"][None, :]).min(axis=1).max() <= 5e-5 + 1e-9)
+    d = pr[:, None] - res["paper_r"][None, :]  # half a unit of the 4th decimal, per component
+    r_ok = bool(np.maximum(np.abs(d.real), np.abs(d.imag)).min(axis=1).max() <= 5e-5 + 1e-9)
     out.append(
         row(
             "sec3-residue",
