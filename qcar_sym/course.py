@@ -33,7 +33,7 @@ COURSE: tuple[tuple[str, str], ...] = (
     ),
     (
         "07-design-optimisation.ipynb",
-        "eq. 32-33 by SLSQP (scaled, exact gradients) and pymoo GA, Tab. 3 and sec. 13 confronted, road class and speed",
+        "eq. 32-33 by SLSQP (scaled, exact gradients) and pymoo GA, Tab. 3 and sec. 13 confronted, road class and speed, Pareto front",
     ),
     (
         "08-fuzzy-controller.ipynb",
@@ -42,5 +42,9 @@ COURSE: tuple[tuple[str, str], ...] = (
     (
         "09-active-suspension-simulation.ipynb",
         "closed loop on bump/step/sine/ISO 8608, metrics, Wk, tuning, passive/fuzzy/skyhook/LQR",
+    ),
+    (
+        "10-paper-errata.ipynb",
+        "every paper-error and not-reproducible row of the reproduction table, with its evidence",
     ),
 )
