@@ -84,3 +84,56 @@ def test_bad_parameters_name_the_field():
 def test_batch_shape():
     a = np.zeros((4, 5))
     assert C.infer(a, a + 0.1, a).shape == (4, 5)
+
+
+def _general(c):
+    """The same controller with the closed-form (Ruspini) fast path switched off."""
+    g = c.replace()
+    g._fast_out = g._fast_grid = False
+    return g
+
+
+@pytest.mark.parametrize(
+    "params",
+    [
+        {},
+        {"n_grid": 161},
+        {"n_grid": 17},
+        {"n_grid": 2001},
+        {"missing_rule": None},
+        {"input_width": 1.5},
+        {"input_width": 0.5},
+        {"input_gains": (0.5, 3.0, 2.0), "output_gain": 0.7, "force_range": 1234.5, "n_grid": 77},
+    ],
+)
+def test_fast_path_equals_general_path(params):
+    c = FuzzyController(**params)
+    assert c._fast_out and c._fast_grid  # Ruspini output partition, fine enough grid
+    g = _general(c)
+    rng = np.random.default_rng(11)
+    n = 20_000  # several blocks of the fast path
+    x = [rng.uniform(-1.3, 1.3, n) * r / k for r, k in zip((4, 1, 1), c.input_gains, strict=True)]
+    for xi, edges in zip(x, ((-4, -2, 0, 2, 4), (-1, -0.5, 0, 0.5, 1), (-1, -0.5, 0, 0.5, 1)), strict=True):
+        xi[:500] = rng.choice(edges, 500)  # set vertices and crossings exactly
+    for method in ("grid", "exact"):
+        np.testing.assert_allclose(c.infer(*x, defuzz=method), g.infer(*x, defuzz=method), rtol=0, atol=1e-9)
+    # clip levels of any size, including tiny ones (the grid path falls back where they are)
+    H = rng.uniform(0, 1, (6000, 9)) * np.repeat([1.0, 1e-2, 1e-4, 1e-6, 1e-9, 0.0], 1000)[:, None]
+    H[rng.uniform(size=H.shape) < 0.5] = 0.0
+    cen, area = c.centroid_grid(H)
+    cen_g, area_g = g.centroid_grid(H)
+    np.testing.assert_allclose(cen, cen_g, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(area, area_g, rtol=1e-12, atol=1e-12)
+    cen, area = c.centroid_exact(H[:1000])  # the general exact path loses digits at tiny levels
+    cen_g, area_g = g.centroid_exact(H[:1000])
+    np.testing.assert_allclose(cen, cen_g, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(area, area_g, rtol=1e-12)
+
+
+def test_fast_path_selection():
+    assert not FuzzyController(output_width=1.3)._fast_out  # sets overlap more: general path
+    coarse = FuzzyController(n_grid=9)  # grid coarser than 2 cells per set: sampled grid path
+    assert coarse._fast_out and not coarse._fast_grid
+    x = np.random.default_rng(2).uniform(-1.2, 1.2, (3, 3000)) * np.array([[4], [1], [1]])
+    for c in (coarse, FuzzyController(n_grid=3)):
+        np.testing.assert_allclose(c.infer(*x), _general(c).infer(*x), rtol=0, atol=1e-9)

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from .membership import INPUT_LABELS, OUTPUT_LABELS, FuzzyVariable
+from .membership import INPUT_LABELS, OUTPUT_LABELS, FuzzyVariable, trimf
 from .rules import ACC_LABELS, rule_table
 
 __all__ = ["FuzzyController", "MATLAB_GRID_POINTS"]
@@ -35,6 +35,7 @@ __all__ = ["FuzzyController", "MATLAB_GRID_POINTS"]
 MATLAB_GRID_POINTS = 101
 _DEFUZZ = ("grid", "exact")
 _CHUNK = 8192
+_CHUNK_FAST = 4096  # samples per block of the closed-form path (temporaries stay in cache)
 
 
 def _positive(name, value, allow_zero=False):
@@ -158,6 +159,34 @@ class FuzzyController:
         for (i, j, k), o in zip(self._rules_py, io.tolist(), strict=True):
             self._lookup.setdefault((i, j, k), []).append(o)
         self._compile_exact()
+        self._compile_fast(io)
+
+    def _compile_fast(self, io) -> None:
+        """Tables of the batch path: rule rows in the full antecedent product and, for a
+        Ruspini output partition, the peaks of the closed-form centroid."""
+        nv, nd = len(self.inputs[1].labels), len(self.inputs[2].labels)
+        flat = self._ia * (nv * nd) + self._iv * nd + self._id
+        self._rows = [flat[io == k].tolist() for k in range(len(OUTPUT_LABELS))]
+        peaks = _ruspini_peaks(self.output)
+        self._fast_out = peaks is not None
+        self._hg = (self.output.hi - self.output.lo) / (self.n_grid - 1)
+        if self._fast_out:
+            self._pk = peaks[:-1, None]  # left peak b_k of segment k, column
+            self._seg = np.diff(peaks)[:, None]  # segment length s_k
+            self._mid = 0.5 * (peaks[:-1] + peaks[1:])[:, None]
+            hg = self._hg
+            # kink position in grid units: pos = p0 + p1 * t (t in [0, 1] along the segment)
+            self._pos0 = (self._pk - self.output.lo) / hg
+            self._pos1 = self._seg / hg
+            self._kink = hg * hg / self._seg  # hg^2 / s_k: kinks are -1/s, +2/s, -1/s
+        # the grid correction cancels part of the exact area; it is only used where the grid
+        # resolves every set (>= 2 cells per segment), so that cancellation stays small
+        self._fast_grid = self._fast_out and 2 * self._hg <= float(np.min(self._seg))
+        if self._fast_out:
+            # each kink term is O(hg^2 / s) whatever the clip levels, so where all levels are
+            # tiny the grid area is a small difference of O(1) terms: below this area
+            # (a few 1e-3 of the smallest set's area) the sampled general path is used instead
+            self._amin = self._hg**2 / float(np.min(self._seg))
 
     @staticmethod
     def _tri(x, a, b, c):
@@ -212,17 +241,23 @@ class FuzzyController:
         Returns shape ``broadcast_shape + (9,)``, in :data:`OUTPUT_LABELS` order.
         """
         a, v, d = self._scaled(acc, vel, defl)
-        shape = a.shape
-        ma = self.inputs[0].memberships(a.ravel())
-        A = np.stack([ma[:, 1], np.maximum(ma[:, 0], ma[:, 2])], axis=1)  # ZE, P or N
-        V = self.inputs[1].memberships(v.ravel())
-        D = self.inputs[2].memberships(d.ravel())
-        W = np.minimum(np.minimum(A[:, self._ia], V[:, self._iv]), D[:, self._id])
-        H = np.zeros((W.shape[0], len(self._groups)))
-        for k, g in enumerate(self._groups):
-            if g.size:
-                H[:, k] = W[:, g].max(axis=1)
-        return H.reshape(*shape, H.shape[1])
+        return self._levels(a.ravel(), v.ravel(), d.ravel()).T.reshape(*a.shape, len(OUTPUT_LABELS))
+
+    def _levels(self, a, v, d) -> np.ndarray:
+        """Clip levels, shape ``(9, n)``, of saturated 1-D inputs (rows: output sets)."""
+        ma, V, D = (_memberships(var, x) for var, x in zip(self.inputs, (a, v, d), strict=True))
+        A = np.stack([ma[1], np.maximum(ma[0], ma[2])])  # ZE, P or N
+        W = np.minimum(np.minimum(A[:, None, :], V[None, :, :])[:, :, None, :], D[None, None, :, :])
+        W = W.reshape(-1, a.size)
+        H = np.zeros((len(self._rows), a.size))
+        for k, rows in enumerate(self._rows):
+            if len(rows) == 1:
+                H[k] = W[rows[0]]
+            elif len(rows) == 2:
+                np.maximum(W[rows[0]], W[rows[1]], out=H[k])
+            elif rows:
+                np.max(W[rows], axis=0, out=H[k])
+        return H
 
     def aggregate(self, H) -> np.ndarray:
         """Aggregated output membership on :attr:`grid`, shape ``H.shape[:-1] + (n_grid,)``."""
@@ -235,17 +270,89 @@ class FuzzyController:
 
     def centroid_grid(self, H) -> tuple[np.ndarray, np.ndarray]:
         """Eq. 34 on the grid: (centroid [N] before output gain, area [N]); centroid 0 if area 0."""
+        return self._centroid(H, "grid")
+
+    def centroid_exact(self, H) -> tuple[np.ndarray, np.ndarray]:
+        """Exact eq. 34: the aggregate is piecewise linear between the breakpoints
+        (set vertices, edge crossings, points where an edge reaches a clip level), so the
+        trapezoid rule on the sorted breakpoints is exact.  Returns (centroid, area)."""
+        return self._centroid(H, "exact")
+
+    def _centroid(self, H, method) -> tuple[np.ndarray, np.ndarray]:
         H = np.asarray(H, dtype=float)
         flat = H.reshape(-1, H.shape[-1])
         cen = np.empty(flat.shape[0])
         area = np.empty(flat.shape[0])
         for s in range(0, flat.shape[0], _CHUNK):
-            agg = self.aggregate(flat[s : s + _CHUNK])
-            area[s : s + _CHUNK] = agg @ self._wa
-            mom = agg @ self._wm
-            with np.errstate(invalid="ignore", divide="ignore"):
-                cen[s : s + _CHUNK] = np.where(area[s : s + _CHUNK] > 0, mom / area[s : s + _CHUNK], 0.0)
+            f = flat[s : s + _CHUNK]
+            if self._fast_out and (method == "exact" or self._fast_grid):
+                a, m = self._moments_fast(np.ascontiguousarray(f.T), method == "grid")
+            elif method == "grid":
+                a, m = self._moments_grid(f)
+            else:
+                a, m = self._moments_exact(f)
+            area[s : s + _CHUNK] = a
+            cen[s : s + _CHUNK] = _ratio(m, a)
         return cen.reshape(H.shape[:-1]), area.reshape(H.shape[:-1])
+
+    def _moments_grid(self, flat) -> tuple[np.ndarray, np.ndarray]:
+        """General path: (area, moment) of the grid interpolant of the sampled aggregate."""
+        agg = self.aggregate(flat)
+        return agg @ self._wa, agg @ self._wm
+
+    def _moments_fast(self, Ht, grid) -> tuple[np.ndarray, np.ndarray]:
+        """(area, moment) in closed form for a Ruspini output partition; ``Ht`` is ``(9, n)``.
+
+        Between the peaks b_k and b_k+1 only sets k and k+1 are nonzero: with t the
+        fraction of the segment, the aggregate is f = max(min(h0, 1 - t), min(h1, t)),
+        flat h0 on [0, u1], 1 - t on [u1, ts], t on [ts, u2], flat h1 on [u2, 1] (the
+        two clipped edges cross once, at ts).  Integrated piece by piece this is the exact
+        centroid.  The grid interpolant differs from f only through the kinks at u1, ts,
+        u2 (slope changes -1/s, +2/s, -1/s): a kink c * max(x - beta, 0) inside a grid
+        cell at distances d0, d1 from its ends adds c d0 d1 / 2 to the area and
+        c d0 d1 (3 beta - d0 + d1) / 6 to the moment (trapezoid minus exact integral),
+        which is the grid centroid without sampling the grid.
+        """
+        h0, h1 = Ht[:-1], Ht[1:]
+        ts = np.where(h0 <= h1, np.minimum(h0, 0.5), np.maximum(1.0 - h1, 0.5))
+        u1 = np.minimum(1.0 - h0, ts)
+        u2 = np.maximum(h1, ts)
+        c = np.minimum(h0, 1.0 - ts)
+        w2, w3 = ts - u1, u2 - ts
+        # integrals over the segment (t in [0, 1]) of f and of (t - 1/2) f; the moment is
+        # taken about the segment's midpoint, so mirrored segments cancel (f(0, 0, 0) = 0)
+        at = h0 * u1 + h1 * (1.0 - u2) + 0.5 * (w2 * (h0 + c) + w3 * (c + h1))
+        z1, zs, z2 = u1 - 0.5, ts - 0.5, u2 - 0.5
+        mt = (
+            0.5 * (h0 * (z1 * z1 - 0.25) + h1 * (0.25 - z2 * z2))
+            + (
+                w2 * (z1 * (2.0 * h0 + c) + zs * (h0 + 2.0 * c))
+                + w3 * (zs * (2.0 * c + h1) + z2 * (c + 2.0 * h1))
+            )
+            / 6.0
+        )
+        seg = self._seg
+        area = seg * at
+        mom = area * self._mid + seg * seg * mt
+        if grid:
+            # in grid units: kink at pos = floor + fr, d0 d1 = hg^2 fr (1 - fr), 3 beta - d0 + d1
+            # = 3 lo + hg (3 floor + 1 + fr); sa, sb sum the kinks' g and g (3 floor + 1 + fr)
+            sa = sb = 0.0
+            for u, wk in ((u1, -1.0), (ts, 2.0), (u2, -1.0)):
+                pos = self._pos0 + self._pos1 * u
+                fl = np.floor(pos)
+                fr = pos - fl
+                g = wk * fr * (1.0 - fr)
+                sa = sa + g
+                sb = sb + g * (3.0 * fl + 1.0 + fr)
+            area += self._kink * (0.5 * sa)
+            mom += self._kink * (0.5 * self.output.lo * sa + self._hg / 6.0 * sb)
+        area, mom = area.sum(axis=0), mom.sum(axis=0)
+        if grid:
+            small = np.flatnonzero(area < self._amin)
+            if small.size:
+                area[small], mom[small] = self._moments_grid(Ht[:, small].T)
+        return area, mom
 
     def _breakpoints(self, flat) -> np.ndarray:
         dyn = self._dyn_base + self._dyn_slope * flat[:, self._dyn_k]
@@ -258,26 +365,15 @@ class FuzzyController:
             g = np.maximum(g, np.minimum(flat[:, k : k + 1], self._tri(xs, *t)))
         return g
 
-    def centroid_exact(self, H) -> tuple[np.ndarray, np.ndarray]:
-        """Exact eq. 34: the aggregate is piecewise linear between the breakpoints
-        (set vertices, edge crossings, points where an edge reaches a clip level), so the
-        trapezoid rule on the sorted breakpoints is exact.  Returns (centroid, area)."""
-        H = np.asarray(H, dtype=float)
-        flat = H.reshape(-1, H.shape[-1])
-        cen = np.empty(flat.shape[0])
-        area = np.empty(flat.shape[0])
-        for s in range(0, flat.shape[0], _CHUNK):
-            f = flat[s : s + _CHUNK]
-            xs = self._breakpoints(f)
-            g = self._agg_at(xs, f)
-            x0, x1, y0, y1 = xs[:, :-1], xs[:, 1:], g[:, :-1], g[:, 1:]
-            w = x1 - x0
-            a = (w * (y0 + y1) / 2).sum(axis=1)
-            m = (w * (x0 * (2 * y0 + y1) + x1 * (y0 + 2 * y1)) / 6).sum(axis=1)
-            area[s : s + _CHUNK] = a
-            with np.errstate(invalid="ignore", divide="ignore"):
-                cen[s : s + _CHUNK] = np.where(a > 0, m / a, 0.0)
-        return cen.reshape(H.shape[:-1]), area.reshape(H.shape[:-1])
+    def _moments_exact(self, f) -> tuple[np.ndarray, np.ndarray]:
+        """General path: exact (area, moment) by the trapezoid rule on the sorted breakpoints."""
+        xs = self._breakpoints(f)
+        g = self._agg_at(xs, f)
+        x0, x1, y0, y1 = xs[:, :-1], xs[:, 1:], g[:, :-1], g[:, 1:]
+        w = x1 - x0
+        a = (w * (y0 + y1) / 2).sum(axis=1)
+        m = (w * (x0 * (2 * y0 + y1) + x1 * (y0 + 2 * y1)) / 6).sum(axis=1)
+        return a, m
 
     def grid_error_bound(self, H) -> np.ndarray:
         """Bound on |grid centroid - exact centroid| [N] (before the output gain).
@@ -308,9 +404,19 @@ class FuzzyController:
         method = self.defuzz if defuzz is None else defuzz
         if method not in _DEFUZZ:
             raise ValueError(f"defuzz must be one of {', '.join(_DEFUZZ)}, got {method!r}")
-        H = self.clip_levels(acc, vel, defl)
-        cen, _ = (self.centroid_grid if method == "grid" else self.centroid_exact)(H)
-        return self.output_gain * cen
+        a, v, d = self._scaled(acc, vel, defl)
+        shape = a.shape
+        a, v, d = a.ravel(), v.ravel(), d.ravel()
+        grid = method == "grid"
+        if not (self._fast_grid if grid else self._fast_out):
+            cen, _ = self._centroid(self._levels(a, v, d).T, method)
+            return self.output_gain * cen.reshape(shape)
+        out = np.empty(a.size)
+        for s in range(0, a.size, _CHUNK_FAST):
+            sl = slice(s, s + _CHUNK_FAST)
+            area, mom = self._moments_fast(self._levels(a[sl], v[sl], d[sl]), grid)
+            out[sl] = _ratio(mom, area)
+        return self.output_gain * out.reshape(shape)
 
     # ------------------------------------------------------------ single sample
     def __call__(self, acc: float, vel: float, defl: float) -> float:
@@ -342,6 +448,46 @@ class FuzzyController:
         if area <= 0.0:
             return 0.0
         return self.output_gain * float(mom) / float(area)
+
+
+def _ratio(mom, area):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(area > 0, mom / area, 0.0)
+
+
+def _ruspini_peaks(var: FuzzyVariable):
+    """Peaks of ``var``'s sets if they form a Ruspini partition of its universe (shoulders at
+    both ends, each foot at the neighbouring peak: at most two sets are nonzero anywhere and
+    neighbours cross at 0.5), else None."""
+    t = np.array(var.triangles)
+    if len(t) < 2:
+        return None
+    tol = 1e-12 * (var.hi - var.lo)
+    a, b, c = t.T
+    ok = (
+        np.all(np.diff(b) > 0)
+        and a[0] == b[0] == var.lo
+        and c[-1] == b[-1] == var.hi
+        and np.all(np.abs(a[1:] - b[:-1]) <= tol)
+        and np.all(np.abs(c[:-1] - b[1:]) <= tol)
+    )
+    return b.copy() if ok else None
+
+
+def _memberships(var: FuzzyVariable, x) -> np.ndarray:
+    """Memberships of saturated 1-D ``x`` in every set of ``var``, shape ``(n_sets, n)``
+    (the values of :func:`trimf`, with fewer passes for the triangles the controller uses)."""
+    out = np.empty((len(var.triangles), x.size))
+    for i, (a, b, c) in enumerate(var.triangles):
+        if a < b < c:
+            np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0, out=out[i])
+        elif a == b == var.lo < c:  # left shoulder at the universe edge (x >= lo)
+            np.clip((c - x) / (c - b), 0.0, 1.0, out=out[i])
+        elif a < b == c == var.hi:  # right shoulder at the universe edge (x <= hi)
+            np.clip((x - a) / (b - a), 0.0, 1.0, out=out[i])
+        else:
+            out[i] = trimf(x, a, b, c)
+    return out
 
 
 def _tri1(x, a, b, c):
