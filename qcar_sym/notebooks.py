@@ -6,6 +6,8 @@ Notebooks run with ``PYTHONHASHSEED=0`` from their own folder, one fresh kernel 
 from __future__ import annotations
 
 import os
+import re
+import subprocess
 from pathlib import Path
 
 __all__ = ["NotebookFailed", "course_notebooks", "execute", "refresh"]
@@ -37,7 +39,8 @@ def execute(path: str | Path, timeout: int = 600):
         resources={"metadata": {"path": str(path.parent.resolve())}},
     )
     try:
-        client.execute()
+        # The kernel's own stderr (e.g. ipykernel's transport warning) is not ours to show.
+        client.execute(stderr=subprocess.DEVNULL)
     except CellExecutionError as exc:
         cell = next(
             (
@@ -48,7 +51,8 @@ def execute(path: str | Path, timeout: int = 600):
             None,
         )
         where = f"cell {cell}" if cell is not None else "a cell"
-        first = str(exc).strip().splitlines()[-1] if str(exc).strip() else type(exc).__name__
+        text = re.sub(r"\x1b\[[0-9;]*m", "", str(exc)).strip()  # drop ANSI colours
+        first = text.splitlines()[-1] if text else type(exc).__name__
         raise NotebookFailed(f"{path.name}: {where} failed: {first}") from None
     for c in nb.cells:
         if c.cell_type == "code":

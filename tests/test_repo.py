@@ -74,3 +74,12 @@ def test_course_table_names_exactly_the_notebooks():
     readme = (ROOT / "README.md").read_text()
     for name, _ in COURSE:
         assert f"`{name}`" in readme, f"README does not list {name}"
+
+
+def test_readme_errata_block_is_generated_from_the_reproduction_table():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("update_readme", ROOT / "scripts" / "update_readme.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.errata_block() in (ROOT / "README.md").read_text(), "run python scripts/update_readme.py"

@@ -105,7 +105,8 @@ def errata_markdown(rows) -> str:
     for r in rows:
         if r["status"] == "reproduced":
             continue
-        out.append(f"* **{_cell(r['where'])}** ({r['status']}), {_cell(r['quantity'])}: {_cell(r['reason'])}")
+        one = {k: str(r[k]).replace("\n", " ") for k in ("where", "quantity", "reason")}
+        out.append(f"* **{one['where']}** ({r['status']}), {one['quantity']}: {one['reason']}")
     return "\n".join(out) + "\n"
 
 

@@ -1,0 +1,37 @@
+"""``book``: execute every notebook in a fresh kernel and write the static HTML book."""
+
+from __future__ import annotations
+
+ORDER = 90
+
+
+def run(args) -> int:
+    import sys
+
+    from ..book import NotebookFailed, build
+
+    try:
+        index = build(args.out, args.notebooks)
+    except (NotebookFailed, FileNotFoundError) as exc:
+        sys.stderr.write(f"qcar_sym: error: {exc}\n")
+        return 1
+    print(f"wrote {index.as_posix()}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "book",
+        help="execute every notebook in a fresh kernel and write the HTML book (build/book/index.html)",
+        description=(
+            "Execute every course notebook in order, each in a fresh kernel, and write a static HTML "
+            "book: OUT/index.html (notebook sequence, reproduction table, links) and one page per notebook. "
+            "A failing notebook fails the command with its name and cell."
+        ),
+        epilog="example: python -m qcar_sym book --out build/book",
+    )
+    p.add_argument("--out", default="build/book", metavar="DIR", help="output folder (default: build/book)")
+    p.add_argument(
+        "--notebooks", default="notebooks", metavar="DIR", help="folder of the notebooks (default: notebooks)"
+    )
+    p.set_defaults(func=run)
