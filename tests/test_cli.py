@@ -94,3 +94,19 @@ def test_analyse_json_analysis_keys_for_any_car(capsys):
 def test_undamped_car_is_not_asymptotically_stable(capsys):
     assert main(["analyse", "--json", "--cs", "0"]) == 0
     assert json.loads(capsys.readouterr().out)["asymptotically_stable"] is False
+
+
+def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():
+    from qcar_sym.cli import _command_modules
+
+    code, out, _ = run("--help")
+    assert code == 0
+    names = []
+    for mod in _command_modules():
+        name = mod.__name__.rsplit(".", 1)[1]
+        names.append(name)
+        line = next(ln for ln in out.splitlines() if ln.strip().startswith(name + " "))
+        assert len(line.split(name, 1)[1].strip()) > 10, f"{name} has no one-line help"
+        c2, sub_help, _ = run(name, "--help")
+        assert c2 == 0 and f"example: python -m qcar_sym {name}" in sub_help
+    assert {"reproduce", "report", "analyse", "optimise", "simulate", "book"} <= set(names)

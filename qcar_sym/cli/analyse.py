@@ -62,7 +62,7 @@ def run(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser(
         "analyse",
-        help="analysis of one car (text, or one JSON object with --json)",
+        help="analysis of one car, as text or one JSON object",
         description="Analysis of one car; --json prints one JSON object (with RMS on a random road).",
         epilog="example: python -m qcar_sym analyse --json --road iso8608:C --speed 20",
     )

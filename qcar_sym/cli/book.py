@@ -22,7 +22,7 @@ def run(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser(
         "book",
-        help="execute every notebook in a fresh kernel and write the HTML book (build/book/index.html)",
+        help="execute every notebook and write the HTML book",
         description=(
             "Execute every course notebook in order, each in a fresh kernel, and write a static HTML "
             "book: OUT/index.html (notebook sequence, reproduction table, links) and one page per notebook. "

@@ -17,7 +17,7 @@ def run(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser(
         "report",
-        help="short report of a car: parameters, frequencies, poles, transfer functions (default)",
+        help="short text report of a car (the default)",
         description="Short report: parameters, natural frequencies, poles, transfer functions.",
         epilog="example: python -m qcar_sym report --cs 1800",
     )

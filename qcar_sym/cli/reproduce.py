@@ -23,7 +23,7 @@ def run(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser(
         "reproduce",
-        help="the paper-reproduction table: every printed number and equation, recomputed and judged",
+        help="paper-reproduction table (the main job)",
         description=(
             "Recompute every number and printed equation of the paper and give each a status "
             "(reproduced, paper-error, not-reproducible) with a reason and the notebook that shows it. "

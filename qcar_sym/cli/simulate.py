@@ -107,7 +107,7 @@ def _positive(text):
 def register(sub) -> None:
     p = sub.add_parser(
         "simulate",
-        help="closed-loop simulation (passive, fuzzy, skyhook, LQR) on a road; metrics",
+        help="closed-loop simulation on a road (passive, fuzzy, skyhook, LQR)",
         description=(
             "Closed-loop time simulation of the quarter car on a road (bump: half-sine 0.05 m x 2 m; "
             "step: 0.05 m; sine: 0.01 m sweep 0.5-20 Hz; iso8608:A..H random road), controller sampled "
