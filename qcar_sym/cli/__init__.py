@@ -30,7 +30,7 @@ def _command_modules():
 def build_parser() -> argparse.ArgumentParser:
     p = Parser(
         prog="qcar_sym",
-        formatter_class=lambda prog: argparse.HelpFormatter(prog, max_help_position=18, width=100),
+        formatter_class=lambda prog: argparse.HelpFormatter(prog, max_help_position=24, width=100),
         description="Quarter-car suspension: symbolic derivation, analysis and paper checks.",
         epilog="Run 'python -m qcar_sym COMMAND --help' for the options and an example of each.",
     )
