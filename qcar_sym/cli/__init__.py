@@ -18,6 +18,21 @@ from .common import Parser
 __all__ = ["build_parser", "main"]
 
 
+class _Formatter(argparse.HelpFormatter):
+    """Keeps each subcommand's help on its own line (argparse under-counts their indent)."""
+
+    def __init__(self, prog):
+        super().__init__(prog, max_help_position=24, width=100)
+
+    def add_argument(self, action):
+        super().add_argument(action)
+        if isinstance(action, argparse._SubParsersAction) and action.choices:
+            longest = max(len(name) for name in action.choices)
+            self._action_max_length = max(
+                self._action_max_length, longest + 2 * self._indent_increment + self._current_indent
+            )
+
+
 def _command_modules():
     mods = []
     for info in pkgutil.iter_modules(__path__):
@@ -30,7 +45,7 @@ def _command_modules():
 def build_parser() -> argparse.ArgumentParser:
     p = Parser(
         prog="qcar_sym",
-        formatter_class=lambda prog: argparse.HelpFormatter(prog, max_help_position=24, width=100),
+        formatter_class=_Formatter,
         description="Quarter-car suspension: symbolic derivation, analysis and paper checks.",
         epilog="Run 'python -m qcar_sym COMMAND --help' for the options and an example of each.",
     )
