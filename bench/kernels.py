@@ -11,6 +11,7 @@ import argparse
 import time
 
 import numpy as np
+from timing import best_times
 
 from qcar_sym import derivation as D
 from qcar_sym import kernels
@@ -33,17 +34,6 @@ def handwritten(m1, m2, cs, k1, k2):
     for i, c in enumerate(cols):
         out[i] = c
     return out.T
-
-
-def best_times(fs, repeat):
-    """Best wall time of each function, runs interleaved so drift hits all alike."""
-    best = [np.inf] * len(fs)
-    for _ in range(repeat):
-        for i, f in enumerate(fs):
-            t0 = time.perf_counter()
-            f()
-            best[i] = min(best[i], time.perf_counter() - t0)
-    return best
 
 
 def main():

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
+from timing import best_times
 
 from qcar_sym import optimise as O
 from qcar_sym.kernels.rms import rms as rms_kernel
@@ -30,16 +31,6 @@ def handwritten(m1, m2, cs, k1, k2, q, g):
     return out.T
 
 
-def best_times(fs, repeat):
-    best = [np.inf] * len(fs)
-    for _ in range(repeat):
-        for i, f in enumerate(fs):
-            t0 = time.perf_counter()
-            f()
-            best[i] = min(best[i], time.perf_counter() - t0)
-    return best
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10**6)
@@ -52,8 +43,9 @@ def main():
     dist = lambda x: float(np.linalg.norm((np.asarray(x) - best_x) / (hi - lo)))  # noqa: E731
     rows = []
     O.sqp(p)  # compile kernels once
-    t_exact = min(best_times([lambda: O.sqp(p, gradient="exact")], a.repeat))
-    t_fd = min(best_times([lambda: O.sqp(p, gradient="fd")], a.repeat))
+    t_exact, t_fd = best_times(
+        [lambda: O.sqp(p, gradient="exact"), lambda: O.sqp(p, gradient="fd")], a.repeat
+    )
     for label, r, t in (
         ("sqp exact grad", O.sqp(p, gradient="exact"), t_exact),
         ("sqp finite diff", O.sqp(p, gradient="fd"), t_fd),
