@@ -27,8 +27,10 @@ DIMENSIONS: dict[str, tuple[int, int, int]] = {
     "fa": (1, 1, -2),
     "s": (0, 0, -1),
     "t": (0, 0, 1),
-    # road and speed (sec. 10): R in m^3 (paper), V in m/s, g in m/s^2
-    "R": (0, 3, 0),
+    # road and speed (sec. 10): R in m (the paper prints m^3, see notebook 06), V in m/s,
+    # q = pi R V in m^2/s, g in m/s^2
+    "R": (0, 1, 0),
+    "q": (0, 2, -1),
     "V": (0, 1, -1),
     "g": (0, 1, -2),
 }

@@ -12,7 +12,7 @@ from functools import cache
 
 import sympy as sp
 
-from .symbols import parameter_symbols
+from .symbols import parameter_symbols, sym
 
 __all__ = [
     "EQ33_BOUNDS",
@@ -31,8 +31,8 @@ __all__ = [
 ]
 
 #: The paper's irregularity coefficient (printed unit m^3) and speed (m/s).
-R = sp.Symbol("R", positive=True)
-V = sp.Symbol("V", positive=True)
+R = sym("R")  # road irregularity coefficient (symbol table)
+V = sym("V")  # speed [m/s]
 
 #: Sec. 11: "40 m/s", "6.5 x 10^-6 m^3".
 SEC11_SPEED = "40"

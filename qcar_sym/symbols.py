@@ -34,7 +34,7 @@ class SymbolInfo:
     meaning: str
     unit: str
     latex: str
-    kind: str  # "parameter", "coordinate", "input" or "variable"
+    kind: str  # "parameter", "coordinate", "input", "road", "constant" or "variable"
 
 
 TABLE: tuple[SymbolInfo, ...] = (
@@ -47,6 +47,10 @@ TABLE: tuple[SymbolInfo, ...] = (
     SymbolInfo("zp", "wheel vertical displacement", "m", r"z_p", "coordinate"),
     SymbolInfo("zr", "road elevation under the tyre", "m", r"z_r", "input"),
     SymbolInfo("fa", "actuator force (on body +, on wheel -)", "N", r"f_a", "input"),
+    SymbolInfo("q", "white road-velocity intensity, q = pi R V (sec. 10)", "m^2/s", r"q", "road"),
+    SymbolInfo("R", "road irregularity coefficient (sec. 10-11; m, printed as m^3)", "m", r"R", "road"),
+    SymbolInfo("V", "vehicle speed", "m/s", r"V", "road"),
+    SymbolInfo("g", "gravitational acceleration", "m/s^2", r"g", "constant"),
     SymbolInfo("s", "Laplace variable", "1/s", r"s", "variable"),
     SymbolInfo("t", "time", "s", r"t", "variable"),
 )
@@ -70,9 +74,9 @@ def info(name: str) -> SymbolInfo:
 
 @cache
 def sym(name: str) -> sp.Symbol:
-    """The SymPy symbol of a parameter (positive real) or of ``s`` / ``t``."""
+    """The SymPy symbol of a name of the table (parameters, road and constants positive)."""
     row = info(name)
-    if row.kind == "parameter":
+    if row.kind in ("parameter", "road", "constant"):
         return sp.Symbol(name, positive=True)
     if name == "t":
         return sp.Symbol("t", real=True)

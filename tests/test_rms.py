@@ -171,7 +171,9 @@ def test_dimensions_of_printed_and_exact_formulas():
     for name in DR.RMS_OUTPUTS:
         assert rational_dimension(DR.variance(name), extra) == expected[name]
     # with R in m^3 (as printed) pi R V [s^-3] is m^4 s^-4, not the variance m^2 s^-4 of an acceleration
-    assert rational_dimension(paper_rms.R * paper_rms.V * cs / m1) == (0, 4, -2)
+    as_printed = {"R": (0, 3, 0)}
+    assert rational_dimension(paper_rms.R * paper_rms.V * cs / m1, as_printed) == (0, 4, -2)
+    assert rational_dimension(paper_rms.R * paper_rms.V * cs / m1) == (0, 2, -2)  # R in m (table)
     for name in DR.RMS_OUTPUTS:
         rows = compare(name)
         assert not all(r["in_other"] for r in rows if r["side"] == "exact")  # each has a wrong term

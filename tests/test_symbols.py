@@ -6,11 +6,17 @@ from qcar_sym import symbols as S
 
 def test_table_has_every_paper_symbol_with_unit_and_latex():
     names = [r.name for r in S.TABLE]
-    assert names == ["m1", "m2", "cs", "k1", "k2", "zk", "zp", "zr", "fa", "s", "t"]
+    assert names == ["m1", "m2", "cs", "k1", "k2", "zk", "zp", "zr", "fa", "q", "R", "V", "g", "s", "t"]
     for r in S.TABLE:
         assert r.meaning and r.unit and r.latex
         # The LaTeX must be parseable by SymPy's printer round trip of the name.
         assert sp.latex(sp.Symbol(r.latex)) != ""
+
+
+def test_road_symbols_are_the_ones_the_rms_derivation_uses():
+    from qcar_sym.derivation import rms as DR
+
+    assert DR.q is S.sym("q") and DR.g is S.sym("g") and S.sym("q").is_positive
 
 
 def test_parameter_order_comes_from_the_table():

@@ -15,7 +15,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..symbols import parameter_symbols
+from ..symbols import parameter_symbols, sym
 from . import state_space, state_space_outputs
 
 __all__ = [
@@ -32,8 +32,8 @@ __all__ = [
 
 #: Intensity of the white road velocity [m^2/s] and gravity [m/s^2] (kernel arguments
 #: after the five parameters, in this order).
-q = sp.Symbol("q", positive=True)
-g = sp.Symbol("g", positive=True)
+q = sym("q")  # white road-velocity intensity [m^2/s] (symbol table)
+g = sym("g")  # gravitational acceleration [m/s^2]
 #: RMS outputs: body acceleration [m/s^2], suspension working space zk - zp [m] and
 #: dynamic tyre load over static weight k2 (zr - zp) / ((m1 + m2) g) [-].
 RMS_OUTPUTS = ("body_acc", "suspension_travel", "tyre_load_ratio")
