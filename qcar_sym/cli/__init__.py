@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
@@ -64,6 +65,9 @@ def main(argv=None) -> int:
         parser.error("no command given")
     try:
         return args.func(args)
+    except BrokenPipeError:  # e.g. `... --json | head`: the reader left, nothing to report
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except (ValueError, KeyError) as exc:
         msg = exc.args[0] if exc.args else str(exc)
         sys.stderr.write(f"qcar_sym: error: {msg}\n")
