@@ -60,7 +60,14 @@ def sort_poles(p: np.ndarray) -> np.ndarray:
 
 
 def poles(car: QuarterCar) -> np.ndarray:
-    """Eigenvalues of A (rad/s), sorted by :func:`sort_poles`."""
+    """Eigenvalues of A (rad/s), sorted by :func:`sort_poles`.
+
+    Without damping (cs = 0) the poles are exactly +/- j w of :func:`modes`
+    (``M s^2 + K = 0``); they are returned as such, free of eigensolver round-off.
+    """
+    if car.cs == 0:
+        w, _ = modes(car)
+        return sort_poles(np.concatenate([1j * w, -1j * w]))
     A, _ = state_space(car)
     return sort_poles(np.linalg.eigvals(A))
 

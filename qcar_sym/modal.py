@@ -147,7 +147,7 @@ def modal_damping(car: QuarterCar) -> list[DampingRow]:
     rows = []
     for a, b in pairs:
         wn = float(np.sqrt((a * b).real))
-        zeta = float(-(a + b).real / (2 * wn)) if wn > 0 else float("nan")
+        zeta = float(-(a + b).real / (2 * wn)) + 0.0 if wn > 0 else float("nan")  # + 0.0: no -0.0
         rows.append((wn, complex(a), zeta, float(abs(a.imag))))
     rows.sort(key=lambda r: r[0])
     return [DampingRow(i + 1, r[1], r[0], r[2], r[3]) for i, r in enumerate(rows)]

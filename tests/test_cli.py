@@ -93,7 +93,12 @@ def test_analyse_json_analysis_keys_for_any_car(capsys):
 
 def test_undamped_car_is_not_asymptotically_stable(capsys):
     assert main(["analyse", "--json", "--cs", "0"]) == 0
-    assert json.loads(capsys.readouterr().out)["asymptotically_stable"] is False
+    out = json.loads(capsys.readouterr().out)
+    assert out["asymptotically_stable"] is False
+    # undamped: poles exactly +/- j w of eig(K, M), damping ratios exactly 0
+    assert all(p["re"] == 0.0 for p in out["poles"])
+    assert out["damping_ratios"] == [0.0, 0.0]
+    assert [p["im"] for p in out["poles"] if p["im"] > 0] == out["natural_frequencies_rad_s"]
 
 
 def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():

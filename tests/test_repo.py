@@ -61,7 +61,6 @@ def test_notebooks_are_numbered_executed_and_open_with_objectives():
             assert "NBVAL_IGNORE_OUTPUT" not in src or "time" in src.lower(), (
                 f"{nb.name}: ignore only timings"
             )
-            assert "np.random.seed" not in src and "default_rng()" not in src, f"{nb.name}: seeded rng only"
             for out in c.get("outputs", []):
                 assert out["output_type"] != "error", nb.name
 
@@ -83,3 +82,55 @@ def test_readme_errata_block_is_generated_from_the_reproduction_table():
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert mod.errata_block() in (ROOT / "README.md").read_text(), "run python scripts/update_readme.py"
+
+
+def _rng_violations(source: str, where: str) -> list[str]:
+    """Calls of NumPy's global RNG, or default_rng() without a seed, in Python source."""
+    import ast
+
+    bad = []
+    lines = source.splitlines()
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.Call):
+            continue
+        if "noqa: NPY002" in lines[node.lineno - 1]:  # a deliberate, commented use (test of the global state)
+            continue
+        f = node.func
+        name = ast.unparse(f)
+        if name.endswith("default_rng") and not node.args and not node.keywords:
+            bad.append(f"{where}: {name}() without a seed")
+        parts = name.split(".")
+        if (
+            len(parts) >= 2
+            and parts[-2] == "random"
+            and parts[0] in ("np", "numpy")
+            and parts[-1]
+            not in (
+                "default_rng",
+                "Generator",
+                "SeedSequence",
+                "PCG64",
+            )
+        ):
+            bad.append(f"{where}: global RNG call {name}()")
+    return bad
+
+
+def test_no_global_or_unseeded_rng_anywhere():
+    bad = []
+    for folder in ("qcar_sym", "bench", "scripts", "tests"):
+        for path in sorted((ROOT / folder).rglob("*.py")):
+            bad += _rng_violations(path.read_text(), str(path.relative_to(ROOT)))
+    for nb in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        cells = json.loads(nb.read_text())["cells"]
+        for i, c in enumerate(cells):
+            if c["cell_type"] == "code":
+                src = "\n".join(ln for ln in "".join(c["source"]).splitlines() if not ln.startswith("%"))
+                bad += _rng_violations(src, f"{nb.name} cell {i}")
+    assert not bad, bad
+
+
+def test_rng_scan_catches_what_it_should():
+    assert _rng_violations("import numpy as np\nnp.random.normal(size=3)", "x")
+    assert _rng_violations("from numpy.random import default_rng\nrng = default_rng()", "x")
+    assert not _rng_violations("import numpy as np\nrng = np.random.default_rng(1)\nrng.normal()", "x")

@@ -41,6 +41,8 @@ def test_numbers_recomputed_by_hand(rows):
     assert rows["eq10-wd1"]["ours"] == pytest.approx(abs(p1.imag), abs=1e-4)
     assert rows["eq15-wn2"]["ours"] == pytest.approx(np.sqrt(200000 / 33), abs=1e-4)
     assert rows["eq14-f1"]["status"] == "reproduced"  # 6.5612/(2 pi) from the printed w1
+    assert rows["eq17-f2"]["status"] == "reproduced"  # 77.845/(2 pi) = 12.3894 from the printed wn2
+    assert 77.845 / (2 * np.pi) == pytest.approx(12.389, abs=5e-4)
     assert rows["sec3-residue"]["reason"].startswith("Reproduced only by reading")
     # det(A + A^T) with A typed from eq. 22
     A = np.array(

@@ -116,8 +116,8 @@ def rows() -> list[dict]:
             "sec. 3",
             "agreement of the three pole computations",
             "similar results",
-            f"{dist:.1e} relative",
-            "reproduced",
+            "agree to < 1e-9 relative" if dist < 1e-9 else f"differ by {dist:.1e} relative",
+            "reproduced" if dist < 1e-9 else "paper-error",
             "roots(f), residue poles and eig(A, B) agree to round-off.",
             f"{NB2} sec. 4",
         )
@@ -331,9 +331,10 @@ def rows() -> list[dict]:
             "f2 = 77.845/(2 pi) [Hz]",
             e["eq17_f2"],
             tab[1]["sdof"]["wn"] / (2 * np.pi),
-            "Right.",
-            "Carries eq. 15's slip: sqrt(200000/33)/(2 pi) = 12.390.",
+            f"Arithmetic right on eq. 15's 77.845 (as eq. 14 is judged on its printed input); with the correct sqrt(200000/33) it is {tab[1]['sdof']['wn'] / (2 * np.pi):.3f}.",
+            "differs even from 77.845/(2 pi).",
             f"{NB2} sec. 5",
+            ok=within_printed(e["eq17_f2"], float(e["eq15_wn2"]) / (2 * np.pi)),
         ),
     ]
     sd = 100 * max(abs(tab[0]["sdof"]["wn"] / w[0] - 1), abs(tab[1]["sdof"]["wn"] / w[1] - 1))
@@ -465,7 +466,7 @@ def rows() -> list[dict]:
             "mass very sensitive",
             f"d ln w1/d ln m1 = {und[0, 0]:.3f}, d ln w1/d ln k1 = {und[0, 3]:.3f}, d ln zeta1/d ln cs = {dam['zeta'][0, 2]:.3f}",
             "not-reproducible",
-            "Each mass is exactly as sensitive as its spring (|S| = 0.5); damping ratios are most sensitive to cs.",
+            f"For each mode the mass sensitivities sum to {und[0, 0] + und[0, 1]:.3f} and the stiffness ones to {und[0, 3] + und[0, 4]:.3f}: masses are as sensitive as springs, not more; damping ratios are most sensitive to cs.",
             f"{NB5} sec. 2-3",
         )
     )
