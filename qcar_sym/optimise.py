@@ -20,7 +20,7 @@ from . import paper_rms
 from .rms import GRAVITY, intensity
 from .symbols import PARAMETERS
 
-__all__ = ["BOUNDS", "LIMITS", "Problem", "Result", "ga", "kkt", "sqp"]
+__all__ = ["BOUNDS", "FEASIBILITY_TOL", "LIMITS", "Problem", "Result", "ga", "kkt", "sqp"]
 
 #: Eq. 33 bounds as printed, [lower, upper] per parameter (SI).
 BOUNDS: dict[str, tuple[float, float]] = {
@@ -29,6 +29,8 @@ BOUNDS: dict[str, tuple[float, float]] = {
 #: Eq. 33 constraint limits: a on the tyre-load ratio [-], b on the working space [m].
 LIMITS = {"a": float(paper_rms.EQ33_LIMITS["a"]), "b": float(paper_rms.EQ33_LIMITS["b"])}
 _VARIANTS = ("exact", "paper")
+#: Accepted violation of a scaled constraint ``c = sigma / limit - 1`` (relative to the limit).
+FEASIBILITY_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -116,8 +118,13 @@ class Result:
     active: list[str] = field(default_factory=list)
     kkt: dict | None = None
 
+    @property
+    def feasible(self) -> bool:
+        """Every scaled constraint ``sigma / limit - 1`` is <= :data:`FEASIBILITY_TOL`."""
+        return bool(max(self.constraints.values()) <= FEASIBILITY_TOL)
+
     def as_dict(self) -> dict:
-        """JSON-ready dict (the CLI's ``optimise --json``)."""
+        """JSON-ready dict (the CLI's ``optimise --json``); ``feasible`` see :attr:`feasible`."""
         return {
             "method": self.method,
             "x": self.x,
@@ -129,6 +136,7 @@ class Result:
             "nfev": self.nfev,
             "njev": self.njev,
             "success": self.success,
+            "feasible": self.feasible,
             "message": self.message,
             "active": self.active,
             "kkt": self.kkt,
@@ -142,8 +150,13 @@ def _constraint_dict(c) -> dict[str, float]:
 def kkt(problem: Problem, p, tol: float = 1e-6) -> tuple[list[str], dict]:
     """Active set and a KKT check at p (scaled variables, non-negative least squares).
 
-    Returns ``(active, {"multipliers": {...}, "stationarity": r})`` with r the norm of
-    ``grad f + sum(lambda_i grad g_i)`` over the norm of ``grad f`` (0 at a KKT point).
+    Active: bounds within ``tol`` of the box (in [0, 1] scaled variables) and constraints
+    with ``|c| <= tol`` (``c = sigma / limit - 1``, relative to the limit); a violated
+    constraint (``c > tol``) is not active but counted in ``max_violation``.
+    Returns ``(active, {"multipliers": {...}, "stationarity": r, "max_violation": v})``
+    with r the norm of ``grad f + sum(lambda_i grad g_i)`` over the norm of ``grad f``
+    (0 at a KKT point; meaningful only when v <= tol) and ``v = max(c, 0)`` over the two
+    constraints, scaled (a fraction of the limit, e.g. 3.8 = 380 % above a).
     """
     from scipy.optimize import nnls
 
@@ -161,7 +174,7 @@ def kkt(problem: Problem, p, tol: float = 1e-6) -> tuple[list[str], dict]:
             names.append(f"{n} <= upper")
             cols.append(np.eye(5)[i])
     for j, n in enumerate(("tyre_load_ratio <= a", "suspension_travel <= b")):
-        if c[j] >= -tol:
+        if abs(c[j]) <= tol:
             names.append(n)
             cols.append(dc[j] * span)
     if cols:
@@ -171,6 +184,7 @@ def kkt(problem: Problem, p, tol: float = 1e-6) -> tuple[list[str], dict]:
     return names, {
         "multipliers": {n: float(v) for n, v in zip(names, lam, strict=True)},
         "stationarity": float(res / max(np.linalg.norm(gf), 1e-300)),
+        "max_violation": float(max(np.max(c), 0.0)),
     }
 
 

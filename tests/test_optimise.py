@@ -138,3 +138,21 @@ def test_help_ends_with_example(cmd, capsys):
     with pytest.raises(SystemExit):
         main([cmd, "--help"])
     assert capsys.readouterr().out.strip().splitlines()[-1].startswith(f"example: python -m qcar_sym {cmd}")
+
+
+def test_infeasible_result_is_not_reported_active_or_stationary(capsys):
+    # eq. 31 as printed: the tyre constraint is violated by +3.82 (382 % above a) at SLSQP's stop
+    r = O.sqp(O.Problem(objective="paper", constraints="paper"))
+    c = r.constraints["tyre_load_ratio/a - 1"]
+    assert c > 3 and not r.feasible and not r.success
+    assert "tyre_load_ratio <= a" not in r.active  # violated, not active
+    assert r.kkt["max_violation"] == pytest.approx(c)
+    assert main(["optimise", "--method", "sqp", "--constraints", "paper", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["feasible"] is False and out["kkt"]["max_violation"] == pytest.approx(c)
+    assert out["success"] is False and "tyre_load_ratio <= a" not in out["active"]
+
+
+def test_feasible_result_reports_zero_violation(exact):
+    r = O.sqp(exact)
+    assert r.feasible and r.as_dict()["feasible"] is True and r.kkt["max_violation"] == 0.0
