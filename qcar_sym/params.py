@@ -29,6 +29,19 @@ def _range_text(name: str) -> str:
     return f"{'>=' if inclusive else '>'} {lo:g} {info(name).unit}, finite"
 
 
+_EXPECTED = "{" + ", ".join(f'"{n}": ..' for n in PARAMETERS) + "}"
+
+
+def _int_or_inf(text: str):
+    """JSON integers beyond float range become inf (then refused by the range check)."""
+    v = int(text)
+    try:
+        float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+    return v
+
+
 def _check_scalar(name: str, value) -> float:
     try:
         x = float(value)
@@ -114,16 +127,27 @@ class QuarterCar:
 
     @classmethod
     def from_file(cls, path: str | Path) -> QuarterCar:
-        """Read a JSON object ``{"m1": ..., "m2": ..., "cs": ..., "k1": ..., "k2": ...}``."""
+        """Read a JSON object ``{"m1": ..., "m2": ..., "cs": ..., "k1": ..., "k2": ...}``.
+
+        Every malformed file (unreadable, not UTF-8, not JSON, nested too deeply, wrong
+        keys or values, numbers beyond float range) raises one ``ValueError``.
+        """
         p = Path(path)
         try:
-            data = json.loads(p.read_text())
+            text = p.read_bytes().decode("utf-8")
         except OSError as exc:
-            raise ValueError(f"cannot read parameter file {p.name}: {exc.strerror}") from None
+            raise ValueError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise ValueError(f"parameter file {p.as_posix()} is not UTF-8 text (JSON expected)") from None
+        try:
+            data = json.loads(text, parse_int=_int_or_inf)
         except json.JSONDecodeError as exc:
             raise ValueError(
-                f"parameter file {p.name} is not valid JSON: {exc.msg} (line {exc.lineno})"
+                f"parameter file {p.as_posix()} is not valid JSON: {exc.msg} (line {exc.lineno}); "
+                f"expected an object {_EXPECTED}"
             ) from None
+        except RecursionError:
+            raise ValueError(f"parameter file {p.as_posix()} is nested too deeply") from None
         return cls.from_mapping(data)
 
     def as_tuple(self) -> tuple[float, ...]:

@@ -1,4 +1,6 @@
 import json
+import os
+import stat
 import subprocess
 import sys
 
@@ -115,3 +117,153 @@ def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():
         c2, sub_help, _ = run(name, "--help")
         assert c2 == 0 and f"example: python -m qcar_sym {name}" in sub_help
     assert {"reproduce", "report", "analyse", "optimise", "simulate", "book"} <= set(names)
+
+
+# --- bad input: one line naming the flag or field, exit 2, no traceback (review findings) ---
+
+
+def _error_of(argv, capsys):
+    """(exit code, stderr) of ``main(argv)`` in process; argparse errors exit via SystemExit."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def _assert_one_line(code, out, err, message):
+    assert code == 2, err
+    assert out == ""
+    assert len(err.strip().splitlines()) == 1, err
+    assert message in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"", "is not valid JSON"),
+        (b"[1, 2]", "parameters must be a mapping"),
+        (b'"hello"', "parameters must be a mapping"),
+        (b'{"m1": {"a": 1}, "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5}', "m1 must be a number"),
+        (b'{"m1": "200", "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5}', "m1 must be a number"),
+        (b'{"m1": 1e400, "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5}', "m1 = inf is out of range"),
+        (b'{"m1": NaN, "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5}', "m1 = nan is out of range"),
+        (b'{"m1": 1' + b"0" * 400 + b', "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5}', "m1 = inf is out"),
+        (b'{"m1": 200, "m2": 33, "cs": 1600, "k1": 9000}', "missing parameter(s) k2"),
+        (b'{"m1": 200, "m2": 33, "cs": 1600, "k1": 9000, "k2": 2e5, "k3": 1}', "unknown parameter(s) k3"),
+        (b"\xff\xfe{}", "is not UTF-8 text"),
+        (b"[" * 100000 + b"]" * 100000, "--params"),
+    ],
+)
+@pytest.mark.parametrize("cmd", [["analyse", "--json"], ["report"], ["simulate", "--road", "bump"]])
+def test_malformed_params_file(tmp_path, capsys, content, message, cmd):
+    f = tmp_path / "car.json"
+    f.write_bytes(content)
+    _assert_one_line(*_error_of([*cmd, "--params", str(f)], capsys), message)
+
+
+def test_params_file_missing_or_a_folder(tmp_path, capsys):
+    _assert_one_line(*_error_of(["report", "--params", str(tmp_path / "no.json")], capsys), "cannot read")
+    _assert_one_line(*_error_of(["report", "--params", str(tmp_path)], capsys), "Is a directory")
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["analyse", "--json", "--speed", "nan"], "argument --speed: speed = nan is out of range"),
+        (["analyse", "--json", "--speed", "-1"], "must be > 0 m/s"),
+        (["analyse", "--json", "--speed", "1e400"], "speed = inf is out of range"),
+        (["analyse", "--json", "--road-coefficient", "-1"], "argument --road-coefficient"),
+        (["analyse", "--json", "--road-coefficient", "inf"], "road coefficient R = inf is out of range"),
+        (["analyse", "--json", "--road", "gravel"], "road 'gravel' is not understood"),
+        (["analyse", "--json", "--m1", "inf"], "m1 = inf is out of range"),
+        (["analyse", "--json", "--m1", "1e300"], "is not finite"),  # overflow: no NaN in the JSON
+        (["analyse", "--m1", "1e300"], "is not finite"),
+        (["report", "--m1", "1e300"], "is not finite"),
+        (["analyse", "--json", "--cs", "1e300"], "outside the range the model can evaluate"),
+        (["optimise", "--method", "ga", "--seed", "-1"], "argument --seed: seed = -1 is out of range"),
+        (["optimise", "--method", "ga", "--seed", str(2**32)], "must be an integer 0..4294967295"),
+        (["optimise", "--method", "ga", "--seed", "1.5"], "argument --seed: invalid int value"),
+        (["optimise", "--method", "ga", "--pop-size", "1"], "argument --pop-size"),
+        (["optimise", "--method", "ga", "--pop-size", "100000"], "must be an integer 2..1000"),
+        (["optimise", "--method", "ga", "--generations", "0"], "argument --generations"),
+        (["optimise", "--method", "ga", "--generations", "100000"], "must be an integer 1..1000"),
+        (["optimise", "--method", "sqp", "--speed", "inf"], "argument --speed"),
+        (["optimise", "--method", "sqp", "--road-coefficient", "0"], "argument --road-coefficient"),
+        (["optimise", "--method", "sqp", "--seed", "1"], "--seed applies to --method ga only"),
+    ],
+)
+def test_bad_numbers_one_line_naming_the_flag(args, message, capsys):
+    _assert_one_line(*_error_of(args, capsys), message)
+
+
+def test_ga_limits_are_stated_in_help(capsys):
+    with pytest.raises(SystemExit):
+        main(["optimise", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "GA population, 2..1000" in out and "GA generations, 1..1000" in out and "0..4294967295" in out
+
+
+def test_book_notebooks_folder_must_exist(tmp_path, capsys):
+    args = ["book", "--out", str(tmp_path / "book"), "--notebooks", str(tmp_path / "missing")]
+    _assert_one_line(*_error_of(args, capsys), "--notebooks")
+    assert not (tmp_path / "book").exists()
+
+
+def test_reproduce_out_is_a_file(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    _assert_one_line(*_error_of(["reproduce", "--out", str(f)], capsys), "--out")
+
+
+def test_unwritable_output_is_one_line_not_a_traceback(tmp_path):
+    blocker = tmp_path / "afile"
+    blocker.write_text("x")
+    target = blocker / "sub"  # a parent is a file: cannot be created on any platform
+    code, out, err = run("reproduce", "--out", str(target))
+    assert code == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert f"cannot write {target / 'reproduction.json'}" in err
+    assert blocker.read_text() == "x" and list(tmp_path.iterdir()) == [blocker]
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs Linux /proc")
+def test_reproduce_into_proc_is_one_line():
+    code, out, err = run("reproduce", "--out", "/proc/foo")
+    assert code == 2 and err.startswith("qcar_sym: error: cannot write /proc/foo/")
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+
+
+@pytest.mark.parametrize("writer", ["text", "bytes"])
+def test_atomic_writers_give_the_usual_mode_and_clean_up(tmp_path, writer):
+    from qcar_sym.io import WriteError, write_bytes_atomic, write_text_atomic
+
+    write = (
+        (lambda p: write_text_atomic(p, "hé"))
+        if writer == "text"
+        else (lambda p: write_bytes_atomic(p, b"h\xc3\xa9"))
+    )
+    old = os.umask(0o027)
+    try:
+        p = write(tmp_path / "sub" / "f.out")
+    finally:
+        os.umask(old)
+    assert p.read_bytes() == "hé".encode() and stat.S_IMODE(p.stat().st_mode) == 0o640
+    (tmp_path / "d").mkdir()
+    with pytest.raises(WriteError) as exc:
+        write(tmp_path / "d")  # a folder cannot be replaced by a file
+    assert exc.value.filename == str(tmp_path / "d") and isinstance(exc.value, OSError)
+    assert sorted(x.name for x in (tmp_path / "d").parent.iterdir()) == ["d", "sub"]
+    assert list((tmp_path / "sub").iterdir()) == [p]
+
+
+def test_other_oserror_is_one_line(monkeypatch, capsys):
+    import qcar_sym.cli.report as report
+
+    def boom(args):
+        raise PermissionError(13, "Permission denied", "/some/file")
+
+    monkeypatch.setattr(report, "run", boom)
+    monkeypatch.setattr(sys, "argv", ["qcar_sym"])
+    code, out, err = _error_of(["report"], capsys)
+    assert code == 2 and err == "qcar_sym: error: cannot read /some/file: Permission denied\n"

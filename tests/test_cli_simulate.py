@@ -47,3 +47,116 @@ def test_help_ends_with_example(capsys):
     with pytest.raises(SystemExit):
         main(["simulate", "--help"])
     assert capsys.readouterr().out.strip().splitlines()[-1].startswith("example: python -m qcar_sym simulate")
+
+
+def _error_of(argv, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--seed", "-1"], "argument --seed: seed = -1 is out of range: must be an integer 0..4294967295"),
+        (["--seed", str(2**32)], "argument --seed"),
+        (["--duration", "1e9"], "--duration * --fs = 1e+12 samples is out of range: must be <= 1e+06"),
+        (["--duration", "1e5"], "--duration * --fs = 1e+08 samples is out of range"),
+        (["--duration", "100", "--fs", "1e5"], "--duration <= 10 s at --fs 100000"),
+        (["--duration", "-1"], "argument --duration: duration = -1.0 is out of range: must be > 0 s"),
+        (["--duration", "nan"], "argument --duration"),
+        (["--duration", "1e400"], "duration = inf is out of range"),
+        (["--duration", "0.001"], "samples is too few"),
+        (["--fs", "nan"], "argument --fs: fs = nan is out of range"),
+        (["--fs", "-5"], "argument --fs"),
+        (["--fs", "100"], "--fs = 100 is out of range: --fs must be > 200 Hz"),
+        (["--speed", "0"], "argument --speed: speed = 0.0 is out of range"),
+        (["--speed", "inf"], "argument --speed"),
+        (["--plot", "out.jpg"], "--plot must end in .png"),
+        (["--plot", "out"], "--plot must end in .png"),
+        (
+            ["--controller", "lqr", "--m1", "1e300", "--duration", "0.1"],
+            "outside the range the model can evaluate",
+        ),
+    ],
+)
+def test_bad_numbers_and_files_one_line(args, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _error_of(["simulate", "--road", "bump", *args], capsys)
+    assert code == 2 and out == "", err
+    assert len(err.strip().splitlines()) == 1 and message in err and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_limits_are_stated_in_help(capsys):
+    from qcar_sym.cli.simulate import MAX_SAMPLES, MIN_FS
+    from qcar_sym.metrics import WK
+
+    assert MIN_FS == 2 * WK["f2"]
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert f"duration * fs <= {MAX_SAMPLES:g} samples" in out and "> 200 (default 1000)" in out
+    assert "0..4294967295" in out and "must end in .png" in out
+
+
+def test_largest_allowed_run_is_accepted(capsys):
+    # exactly MAX_SAMPLES is allowed (checked before any work: short fs, long duration)
+    from qcar_sym.cli.simulate import MAX_SAMPLES, _check_args
+
+    class A:
+        fs, duration, plot = 1000.0, MAX_SAMPLES / 1000.0, None
+
+    _check_args(A)
+    A.duration *= 1.000001
+    with pytest.raises(ValueError, match="--duration"):
+        _check_args(A)
+
+
+def test_plot_is_written_atomically_with_the_usual_mode(tmp_path, capsys):
+    import os
+    import stat
+
+    png = tmp_path / "sub" / "R.PNG"
+    old = os.umask(0o022)
+    try:
+        assert main(["simulate", "--road", "bump", "--duration", "1", "--plot", str(png)]) == 0
+    finally:
+        os.umask(old)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert stat.S_IMODE(png.stat().st_mode) == 0o644
+    assert [p.name for p in png.parent.iterdir()] == ["R.PNG"]  # no temporary left
+
+
+def test_plot_into_a_folder_is_one_line(tmp_path, capsys):
+    d = tmp_path / "d.png"
+    d.mkdir()
+    code, out, err = _error_of(["simulate", "--road", "bump", "--duration", "1", "--plot", str(d)], capsys)
+    assert code == 2 and err == f"qcar_sym: error: cannot write {d}: Is a directory\n"
+    assert list(d.iterdir()) == [] and list(tmp_path.iterdir()) == [d]
+
+
+@pytest.mark.skipif(not __import__("os").path.isdir("/proc/self"), reason="needs Linux /proc")
+def test_plot_into_proc_is_one_line_not_a_traceback():
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "qcar_sym",
+            "simulate",
+            "--road",
+            "bump",
+            "--duration",
+            "1",
+            "--plot",
+            "/proc/x.png",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.startswith("qcar_sym: error: cannot write /proc/x.png: ")
+    assert len(p.stderr.strip().splitlines()) == 1

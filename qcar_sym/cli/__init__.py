@@ -57,18 +57,43 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _fail(msg: str) -> int:
+    sys.stderr.write(f"qcar_sym: error: {msg}\n")
+    return 2
+
+
 def main(argv=None) -> int:
+    import warnings
+
+    from ..io import WriteError
+
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv or ["report"])
     if not hasattr(args, "func"):
         parser.error("no command given")
     try:
-        return args.func(args)
+        with warnings.catch_warnings():
+            # overflow in extreme (valid) inputs would print multi-line warnings; the
+            # commands check their results for NaN/inf and report that in one line instead
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return args.func(args)
     except BrokenPipeError:  # e.g. `... --json | head`: the reader left, nothing to report
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as exc:
+        what = exc.strerror or str(exc)
+        if exc.filename is None:
+            return _fail(what)
+        verb = "write" if isinstance(exc, WriteError) else "read"
+        return _fail(f"cannot {verb} {os.fsdecode(exc.filename)}: {what}")
+    except (ArithmeticError, RecursionError) as exc:  # OverflowError, FloatingPointError, ...
+        return _fail(
+            f"numerical overflow ({exc.args[-1] if exc.args else type(exc).__name__}): the inputs are "
+            "outside the range the model can evaluate in floating point"
+        )
     except (ValueError, KeyError) as exc:
         msg = exc.args[0] if exc.args else str(exc)
-        sys.stderr.write(f"qcar_sym: error: {msg}\n")
-        return 2
+        if type(exc).__name__ == "LinAlgError":
+            msg = f"numerical failure ({msg}): the inputs are outside the range the model can evaluate"
+        return _fail(str(msg))

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 
-from .common import add_car_options, car_from_args
+from .common import add_car_options, car_from_args, check_finite, positive
 
 ORDER = 20
 
@@ -53,8 +53,10 @@ def run(args) -> int:
         else:
             out["rms"] = None  # no stationary variance without damping
         out["road"] = road_info
+        check_finite(out)
         print(json.dumps(out, indent=2))
     else:
+        check_finite(analyse(car))  # the report prints the same numbers
         print(report_text(car))
     return 0
 
@@ -70,11 +72,17 @@ def register(sub) -> None:
     g = p.add_argument_group("random road (sec. 10; RMS in the JSON key 'rms')")
     g.add_argument(
         "--road-coefficient",
-        type=float,
+        type=positive("road coefficient R", "m"),
         metavar="R",
-        help="paper's irregularity coefficient R [m] in pi R V (default 6.5e-6)",
+        help="paper's irregularity coefficient R [m] > 0 in pi R V (default 6.5e-6)",
     )
     g.add_argument("--road", metavar="iso8608:C", help="ISO 8608 road class A..H instead of R")
-    g.add_argument("--speed", type=float, default=40.0, metavar="V", help="vehicle speed [m/s] (default 40)")
+    g.add_argument(
+        "--speed",
+        type=positive("speed", "m/s"),
+        default=40.0,
+        metavar="V",
+        help="vehicle speed [m/s] > 0 (default 40)",
+    )
     add_car_options(p)
     p.set_defaults(func=run)

@@ -7,9 +7,16 @@ ORDER = 90
 
 def run(args) -> int:
     import sys
+    from pathlib import Path
 
     from ..book import NotebookFailed, build
 
+    if not Path(args.notebooks).is_dir():
+        raise ValueError(
+            f"--notebooks {args.notebooks!r} is not a folder: --notebooks must be an existing folder"
+        )
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")
     try:
         index = build(args.out, args.notebooks)
     except (NotebookFailed, FileNotFoundError) as exc:

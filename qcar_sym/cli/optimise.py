@@ -9,7 +9,13 @@ from __future__ import annotations
 
 import json
 
+from .common import MAX_SEED, check_finite, int_in_range, positive, seed_type
+
 ORDER = 40
+
+#: Accepted GA sizes (a typo must not run for hours): population and generations.
+POP_SIZE_RANGE = (2, 1000)
+GENERATIONS_RANGE = (1, 1000)
 
 
 def run(args) -> int:
@@ -36,6 +42,7 @@ def run(args) -> int:
         "q_m2_s": q,
         "speed_m_s": args.speed,
     }
+    check_finite(out)
     if args.json:
         print(json.dumps(out, indent=2))
     else:
@@ -62,12 +69,32 @@ def register(sub) -> None:
     p.add_argument(
         "--constraints", choices=("exact", "paper"), default="exact", help="exact RMS or eq. 30-31 as printed"
     )
-    p.add_argument("--seed", type=int, help="GA seed (default 1)")
-    p.add_argument("--pop-size", type=int, default=40, help="GA population (default 40)")
-    p.add_argument("--generations", type=int, default=60, help="GA generations (default 60)")
-    p.add_argument("--speed", type=float, default=40.0, metavar="V", help="speed [m/s] (default 40)")
+    p.add_argument("--seed", type=seed_type, help=f"GA seed, 0..{MAX_SEED} (default 1)")
     p.add_argument(
-        "--road-coefficient", type=float, default=6.5e-6, metavar="R", help="R [m] (default 6.5e-6)"
+        "--pop-size",
+        type=int_in_range(*POP_SIZE_RANGE, "pop_size"),
+        default=40,
+        help="GA population, {}..{} (default 40)".format(*POP_SIZE_RANGE),
+    )
+    p.add_argument(
+        "--generations",
+        type=int_in_range(*GENERATIONS_RANGE, "n_gen"),
+        default=60,
+        help="GA generations, {}..{} (default 60)".format(*GENERATIONS_RANGE),
+    )
+    p.add_argument(
+        "--speed",
+        type=positive("speed", "m/s"),
+        default=40.0,
+        metavar="V",
+        help="speed [m/s] > 0 (default 40)",
+    )
+    p.add_argument(
+        "--road-coefficient",
+        type=positive("road coefficient R", "m"),
+        default=6.5e-6,
+        metavar="R",
+        help="R [m] > 0 (default 6.5e-6)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from .common import add_car_options, car_from_args
+from .common import add_car_options, car_from_args, check_finite
 
 ORDER = 10
 
 
 def run(args) -> int:
-    from ..summary import report_text
+    from ..summary import analyse, report_text
 
-    print(report_text(car_from_args(args)))
+    car = car_from_args(args)
+    check_finite(analyse(car))  # the report prints the same numbers
+    print(report_text(car))
     return 0
 
 

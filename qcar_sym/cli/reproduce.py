@@ -8,8 +8,12 @@ ORDER = 5
 
 
 def run(args) -> int:
+    from pathlib import Path
+
     from ..reproduction.report import rows_in_paper_order, table_text, write
 
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")
     rows = rows_in_paper_order()
     j, m = write(rows, args.out)
     if args.json:

@@ -7,20 +7,26 @@ from __future__ import annotations
 
 import json
 
-from .common import add_car_options, car_from_args
+from .common import MAX_SEED, add_car_options, car_from_args, check_finite, positive, seed_type
 
 ORDER = 50
 
 
+#: Largest accepted ``--duration * --fs`` (samples): about 20 s and 200 MB per million.
+MAX_SAMPLES = 1_000_000
+#: Smallest accepted ``--fs`` [Hz]: the Wk comfort weighting needs fs > 200 Hz.
+MIN_FS = 200.0
+
+
 def _plot(r, path) -> None:
-    import os
-    import tempfile
-    from pathlib import Path
+    import io
 
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from ..io import write_bytes_atomic
 
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     panels = (
@@ -29,25 +35,35 @@ def _plot(r, path) -> None:
         ("suspension travel [m]", (("zk - zp", r.outputs["suspension_travel"]),)),
         ("actuator force [N]", (("fa", r.fa),)),
     )
-    for ax, (label, series) in zip(axes, panels, strict=True):
-        for name, y in series:
-            ax.plot(r.t, y, label=name, lw=0.8)
-        ax.set_ylabel(label)
-        ax.legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"{r.controller} on {r.road}")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
-    os.close(fd)
     try:
-        fig.savefig(tmp, format="png", dpi=100)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        for ax, (label, series) in zip(axes, panels, strict=True):
+            for name, y in series:
+                ax.plot(r.t, y, label=name, lw=0.8)
+            ax.set_ylabel(label)
+            ax.legend(loc="upper right", fontsize=8)
+        axes[-1].set_xlabel("t [s]")
+        fig.suptitle(f"{r.controller} on {r.road}")
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=100)
     finally:
         plt.close(fig)
+    write_bytes_atomic(path, buf.getvalue())
+
+
+def _check_args(args) -> None:
+    """Flag-only checks (before any work): sample budget, sample rate, plot file type."""
+    from pathlib import Path
+
+    if args.fs <= MIN_FS:
+        raise ValueError(f"--fs = {args.fs:g} is out of range: --fs must be > {MIN_FS:g} Hz (Wk weighting)")
+    n = args.duration * args.fs
+    if n > MAX_SAMPLES:
+        raise ValueError(
+            f"--duration * --fs = {n:g} samples is out of range: must be <= {MAX_SAMPLES:g} "
+            f"(e.g. --duration <= {MAX_SAMPLES / args.fs:g} s at --fs {args.fs:g})"
+        )
+    if args.plot is not None and Path(args.plot).suffix.lower() != ".png":
+        raise ValueError(f"--plot {args.plot!r} is not a .png file: --plot must end in .png (PNG only)")
 
 
 def run(args) -> int:
@@ -56,6 +72,7 @@ def run(args) -> int:
     from ..road_inputs import road_profile
     from ..simulate import simulate
 
+    _check_args(args)
     car = car_from_args(args)
     if args.controller not in CONTROLLERS:
         raise ValueError(
@@ -70,6 +87,7 @@ def run(args) -> int:
     r = simulate(car, zr, args.fs, ctrl)
     r.controller, r.road = args.controller, args.road
     m = summary(r)
+    check_finite(m, "metrics")
     if args.plot:
         _plot(r, args.plot)
     if args.json:
@@ -91,17 +109,7 @@ def run(args) -> int:
     return 0
 
 
-def _positive(text):
-    import argparse
-    import math
-
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid float value: {text!r}") from None
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"must be > 0 and finite, got {text!r}")
-    return v
+_positive = positive("value", "")  # kept for importers
 
 
 def register(sub) -> None:
@@ -119,11 +127,28 @@ def register(sub) -> None:
     p.add_argument(
         "--controller", default="passive", help="passive | fuzzy | skyhook | lqr (default passive)"
     )
-    p.add_argument("--speed", type=_positive, default=None, help="speed V [m/s] (default 10, iso8608 20)")
-    p.add_argument("--duration", type=_positive, default=10.0, help="duration [s] (default 10)")
-    p.add_argument("--fs", type=_positive, default=1000.0, help="controller sample rate [Hz] (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random road (default 0)")
+    p.add_argument(
+        "--speed",
+        type=positive("speed", "m/s"),
+        default=None,
+        help="speed V [m/s] > 0 (default 10, iso8608 20)",
+    )
+    p.add_argument(
+        "--duration",
+        type=positive("duration", "s"),
+        default=10.0,
+        help=f"duration [s] > 0 (default 10); duration * fs <= {MAX_SAMPLES:g} samples",
+    )
+    p.add_argument(
+        "--fs",
+        type=positive("fs", "Hz"),
+        default=1000.0,
+        help=f"controller sample rate [Hz] > {MIN_FS:g} (default 1000)",
+    )
+    p.add_argument(
+        "--seed", type=seed_type, default=0, help=f"seed of the random road, 0..{MAX_SEED} (default 0)"
+    )
     p.add_argument("--json", action="store_true", help='print one JSON object {"metrics": {...}, ...}')
-    p.add_argument("--plot", metavar="FILE.png", help="save the responses as a PNG")
+    p.add_argument("--plot", metavar="FILE.png", help="save the responses as a PNG (path must end in .png)")
     add_car_options(p)
     p.set_defaults(func=run)
