@@ -6,7 +6,12 @@ from hypothesis import strategies as st
 
 os.environ.setdefault("PYTHONHASHSEED", "0")
 settings.register_profile(
-    "ci", max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+    "ci",
+    max_examples=40,
+    deadline=None,
+    derandomize=True,
+    database=None,  # no replay of local examples: every machine runs the same ones
+    suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile("ci")
 

@@ -189,8 +189,10 @@ def test_sensitivities_match_finite_differences(car):
         ru, rd = modal.modal_damping(up), modal.modal_damping(dn)
         fd_wn = [(np.log(ru[i].wn) - np.log(rd[i].wn)) / (2 * h) for i in range(2)]
         fd_z = [(np.log(ru[i].zeta) - np.log(rd[i].zeta)) / (2 * h) for i in range(2)]
-        np.testing.assert_allclose(dam["wn"][:, j], fd_wn, atol=1e-5)
-        np.testing.assert_allclose(dam["zeta"][:, j], fd_z, atol=1e-5)
+        # central differences carry an O(h^2) truncation error scaled by the curvature,
+        # which grows near close modes: a relative tolerance on top of the absolute one
+        np.testing.assert_allclose(dam["wn"][:, j], fd_wn, rtol=1e-4, atol=1e-5)
+        np.testing.assert_allclose(dam["zeta"][:, j], fd_z, rtol=1e-4, atol=1e-5)
 
 
 def test_resonance_peaks_match_a_fine_grid():
