@@ -40,7 +40,7 @@ def _road(args) -> dict:
 
 def run(args) -> int:
     from ..rms import rms_json
-    from ..summary import analyse, report_text
+    from ..summary import analyse
 
     car = car_from_args(args)
     if args.json:
@@ -55,10 +55,10 @@ def run(args) -> int:
         out["road"] = road_info
         check_finite(out)
         print(json.dumps(out, indent=2))
-    else:
-        check_finite(analyse(car))  # the report prints the same numbers
-        print(report_text(car))
-    return 0
+        return 0
+    from .report import run as report
+
+    return report(args)  # text: the same report as `report`
 
 
 def register(sub) -> None:
