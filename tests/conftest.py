@@ -38,3 +38,15 @@ def cars(draw):
 def random_designs(rng: np.random.Generator, n: int):
     """Arrays of n random designs in RANGES (log-uniform), parameter-table order."""
     return tuple(np.exp(rng.uniform(np.log(lo), np.log(hi), n)) for lo, hi in RANGES.values())
+
+
+def error_of(argv, capsys):
+    """(exit code, stdout, stderr) of ``qcar_sym.cli.main(argv)`` in process (argparse exits)."""
+    from qcar_sym.cli import main
+
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = exc.code
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err

@@ -6,6 +6,7 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import error_of
 
 from qcar_sym.cli import main
 
@@ -122,16 +123,6 @@ def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():
 # --- bad input: one line naming the flag or field, exit 2, no traceback (review findings) ---
 
 
-def _error_of(argv, capsys):
-    """(exit code, stderr) of ``main(argv)`` in process; argparse errors exit via SystemExit."""
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    cap = capsys.readouterr()
-    return code, cap.out, cap.err
-
-
 def _assert_one_line(code, out, err, message):
     assert code == 2, err
     assert out == ""
@@ -160,12 +151,12 @@ def _assert_one_line(code, out, err, message):
 def test_malformed_params_file(tmp_path, capsys, content, message, cmd):
     f = tmp_path / "car.json"
     f.write_bytes(content)
-    _assert_one_line(*_error_of([*cmd, "--params", str(f)], capsys), message)
+    _assert_one_line(*error_of([*cmd, "--params", str(f)], capsys), message)
 
 
 def test_params_file_missing_or_a_folder(tmp_path, capsys):
-    _assert_one_line(*_error_of(["report", "--params", str(tmp_path / "no.json")], capsys), "cannot read")
-    _assert_one_line(*_error_of(["report", "--params", str(tmp_path)], capsys), "Is a directory")
+    _assert_one_line(*error_of(["report", "--params", str(tmp_path / "no.json")], capsys), "cannot read")
+    _assert_one_line(*error_of(["report", "--params", str(tmp_path)], capsys), "Is a directory")
 
 
 @pytest.mark.parametrize(
@@ -195,7 +186,7 @@ def test_params_file_missing_or_a_folder(tmp_path, capsys):
     ],
 )
 def test_bad_numbers_one_line_naming_the_flag(args, message, capsys):
-    _assert_one_line(*_error_of(args, capsys), message)
+    _assert_one_line(*error_of(args, capsys), message)
 
 
 def test_ga_limits_are_stated_in_help(capsys):
@@ -207,14 +198,14 @@ def test_ga_limits_are_stated_in_help(capsys):
 
 def test_book_notebooks_folder_must_exist(tmp_path, capsys):
     args = ["book", "--out", str(tmp_path / "book"), "--notebooks", str(tmp_path / "missing")]
-    _assert_one_line(*_error_of(args, capsys), "--notebooks")
+    _assert_one_line(*error_of(args, capsys), "--notebooks")
     assert not (tmp_path / "book").exists()
 
 
 def test_reproduce_out_is_a_file(tmp_path, capsys):
     f = tmp_path / "afile"
     f.write_text("x")
-    _assert_one_line(*_error_of(["reproduce", "--out", str(f)], capsys), "--out")
+    _assert_one_line(*error_of(["reproduce", "--out", str(f)], capsys), "--out")
 
 
 def test_unwritable_output_is_one_line_not_a_traceback(tmp_path):
@@ -265,5 +256,5 @@ def test_other_oserror_is_one_line(monkeypatch, capsys):
 
     monkeypatch.setattr(report, "run", boom)
     monkeypatch.setattr(sys, "argv", ["qcar_sym"])
-    code, out, err = _error_of(["report"], capsys)
+    code, out, err = error_of(["report"], capsys)
     assert code == 2 and err == "qcar_sym: error: cannot read /some/file: Permission denied\n"

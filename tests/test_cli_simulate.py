@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 import pytest
+from conftest import error_of
 
 from qcar_sym.cli import main
 
@@ -49,15 +50,6 @@ def test_help_ends_with_example(capsys):
     assert capsys.readouterr().out.strip().splitlines()[-1].startswith("example: python -m qcar_sym simulate")
 
 
-def _error_of(argv, capsys):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    cap = capsys.readouterr()
-    return code, cap.out, cap.err
-
-
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -85,7 +77,7 @@ def _error_of(argv, capsys):
 )
 def test_bad_numbers_and_files_one_line(args, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, out, err = _error_of(["simulate", "--road", "bump", *args], capsys)
+    code, out, err = error_of(["simulate", "--road", "bump", *args], capsys)
     assert code == 2 and out == "", err
     assert len(err.strip().splitlines()) == 1 and message in err and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []  # nothing written
@@ -134,7 +126,7 @@ def test_plot_is_written_atomically_with_the_usual_mode(tmp_path, capsys):
 def test_plot_into_a_folder_is_one_line(tmp_path, capsys):
     d = tmp_path / "d.png"
     d.mkdir()
-    code, out, err = _error_of(["simulate", "--road", "bump", "--duration", "1", "--plot", str(d)], capsys)
+    code, out, err = error_of(["simulate", "--road", "bump", "--duration", "1", "--plot", str(d)], capsys)
     assert code == 2 and err == f"qcar_sym: error: cannot write {d}: Is a directory\n"
     assert list(d.iterdir()) == [] and list(tmp_path.iterdir()) == [d]
 
