@@ -12,7 +12,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import linear
-from .derivation import INPUTS
+from .names import INPUTS
 from .kernels import analysis as KA
 from .kernels import output_matrices
 from .params import QuarterCar

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from . import derivation as D
+from . import names as D
 from . import kernels
 from .params import QuarterCar
 

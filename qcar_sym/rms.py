@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from . import linear, road
-from .derivation.rms import RMS_OUTPUTS
+from .names import RMS_OUTPUTS
 from .errors import InputError
 from .params import QuarterCar, check_arrays
 from .symbols import GRAVITY as _G

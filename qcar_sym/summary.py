@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import derivation as D
+from . import names as D
 from . import linear
 from .params import QuarterCar
 from .symbols import PARAMETERS, info

@@ -2,15 +2,15 @@
 
 This is the single source of truth for names and for the argument order of every
 lambdified kernel (:data:`PARAMETERS`).  Paper symbols are the code names (Tab. 1,
-eq. 1).  Creating SymPy symbols is cheap and derives nothing.
+eq. 1).  Creating SymPy symbols is cheap and derives nothing; SymPy itself is
+imported only when a symbol is first asked for (``s``, ``t``, :func:`sym`, ...), so the
+names and the table cost nothing at import.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
-
-import sympy as sp
 
 __all__ = [
     "GRAVITY",
@@ -78,8 +78,10 @@ def info(name: str) -> SymbolInfo:
 
 
 @cache
-def sym(name: str) -> sp.Symbol:
+def sym(name: str):
     """The SymPy symbol of a name of the table (parameters, road and constants positive)."""
+    import sympy as sp
+
     row = info(name)
     if row.kind in ("parameter", "road", "constant"):
         return sp.Symbol(name, positive=True)
@@ -92,18 +94,23 @@ def sym(name: str) -> sp.Symbol:
 
 
 @cache
-def signal(name: str) -> sp.Function:
+def signal(name: str):
     """A signal as an undefined function of time, e.g. ``zk(t)``."""
+    import sympy as sp
+
     row = info(name)
     if row.kind not in ("coordinate", "input"):
         raise ValueError(f"{name!r} is a {row.kind}, not a signal")
     return sp.Function(name, real=True)(sym("t"))
 
 
-def parameter_symbols() -> tuple[sp.Symbol, ...]:
+def parameter_symbols() -> tuple:
     """The parameter symbols in :data:`PARAMETERS` order (m1, m2, cs, k1, k2)."""
     return tuple(sym(n) for n in PARAMETERS)
 
 
-s = sym("s")
-t = sym("t")
+def __getattr__(name: str):
+    # ``s`` (Laplace variable) and ``t`` (time): created, with SymPy, on first use.
+    if name in ("s", "t"):
+        return sym(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

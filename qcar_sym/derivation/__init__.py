@@ -15,9 +15,11 @@ from functools import cache
 
 import sympy as sp
 
+from ..names import COORDINATES, INPUTS, OUTPUTS, STATES, TRANSFER_FUNCTIONS
 from ..symbols import s, signal, sym, t
 
 __all__ = [
+    "COORDINATES",
     "INPUTS",
     "OUTPUTS",
     "STATES",
@@ -34,21 +36,7 @@ __all__ = [
     "transfer_function",
 ]
 
-#: Generalised coordinates, state order and input order.
-COORDINATES = ("zk", "zp")
-STATES = ("zk", "zp", "zk_dot", "zp_dot")
-INPUTS = ("fa", "zr")
-#: Output names with their physical meaning (SI units).
-OUTPUTS = {
-    "zk": "body displacement [m]",
-    "zp": "wheel displacement [m]",
-    "body_acc": "body acceleration zk'' [m/s^2]",
-    "suspension_travel": "suspension deflection zk - zp [m]",
-    "tyre_deflection": "tyre deflection zp - zr [m]",
-    "tyre_force": "dynamic tyre force k2 (zr - zp), compression positive [N]",
-}
-#: The four transfer functions of the CLI contract (output/input).
-TRANSFER_FUNCTIONS = ("zk/zr", "zp/zr", "zk/fa", "zp/fa")
+# The names (coordinates, states, inputs, outputs, TFs) live in qcar_sym.names.
 
 
 def _q():

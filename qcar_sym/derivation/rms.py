@@ -15,6 +15,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..names import RMS_OUTPUTS
 from ..symbols import parameter_symbols, sym
 from . import state_space, state_space_outputs
 
@@ -34,9 +35,8 @@ __all__ = [
 #: after the five parameters, in this order).
 q = sym("q")  # white road-velocity intensity [m^2/s] (symbol table)
 g = sym("g")  # gravitational acceleration [m/s^2]
-#: RMS outputs: body acceleration [m/s^2], suspension working space zk - zp [m] and
-#: dynamic tyre load over static weight k2 (zr - zp) / ((m1 + m2) g) [-].
-RMS_OUTPUTS = ("body_acc", "suspension_travel", "tyre_load_ratio")
+#: RMS outputs (:data:`qcar_sym.names.RMS_OUTPUTS`): body acceleration [m/s^2],
+#: suspension working space zk - zp [m] and dynamic tyre load over static weight [-].
 _SOURCE = {"body_acc": "body_acc", "suspension_travel": "suspension_travel", "tyre_load_ratio": "tyre_force"}
 
 

@@ -4,21 +4,33 @@ Every kernel takes the parameters in :data:`qcar_sym.symbols.PARAMETERS` order
 (m1, m2, cs, k1, k2; SI units) as scalars or arrays that broadcast together, and
 returns float arrays of shape ``batch_shape + result_shape``.  One call on arrays
 of 10^6 designs gives the same numbers as 10^6 scalar calls.
+
+Kernels are built by :func:`compiled`: the generated source comes from the on-disk
+cache (:mod:`qcar_sym.kernels.cache`) when the deriving source is unchanged, and is
+derived, lambdified and stored otherwise.  SymPy and the derivation are imported
+only on a cache miss.
 """
 
 from __future__ import annotations
 
+import builtins
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import sympy as sp
 
-from .. import derivation as D
-from ..symbols import parameter_symbols
+from ..names import TRANSFER_FUNCTIONS
+from . import disk
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 __all__ = [
+    "Spec",
     "characteristic_polynomial",
+    "compiled",
     "lambdify_array",
     "mck",
     "output_matrices",
@@ -29,8 +41,26 @@ __all__ = [
 ]
 
 
+@dataclass(frozen=True)
+class Spec:
+    """What a kernel is made of: flat expressions, result shape per design, arguments.
+
+    ``meta`` holds the JSON-serialisable sizes the kernel's wrapper needs to split its
+    result (stored with the source, so a cached kernel needs no derivation).
+    """
+
+    exprs: Sequence
+    shape: tuple[int, ...]
+    args: Sequence | None = None  # default: the parameter symbols in table order
+    dtype: type = float
+    cheapest: bool = False
+    meta: dict = field(default_factory=dict)
+
+
 def _pair_sums(expr: sp.Expr) -> list[sp.Expr]:
     """Sums of two symbols appearing in ``expr`` (e.g. ``m1 + m2``), in a fixed order."""
+    import sympy as sp
+
     found = {
         a
         for a in sp.preorder_traversal(expr)
@@ -46,6 +76,8 @@ def _cheapest_polynomial(expr: sp.Expr, sums=()) -> sp.Expr:
     ``S = x + y`` (eliminating y) before Horner's scheme; ``S`` is one shared
     subexpression for ``cse``, so it is counted once.
     """
+    import sympy as sp
+
     syms = sorted(expr.free_symbols, key=str)
     forms = [(sp.count_ops(expr), expr), (sp.count_ops(sp.factor(expr)), sp.factor(expr))]
     if syms and expr.is_polynomial(*syms):
@@ -68,6 +100,8 @@ def _cheapest(expr: sp.Expr) -> sp.Expr:
     minimised separately; ``sqrt`` of such a function stays one square root (SymPy
     would otherwise split it over the positive symbols into several).
     """
+    import sympy as sp
+
     if not expr.free_symbols:
         return expr
     syms = sorted(expr.free_symbols, key=str)
@@ -83,10 +117,88 @@ def _cheapest(expr: sp.Expr) -> sp.Expr:
     return expr
 
 
+def _generate(spec: Spec) -> dict:
+    """Lambdify a spec (SymPy imported here) into the payload of a cache entry."""
+    import inspect
+
+    import sympy as sp
+
+    from ..symbols import parameter_symbols
+
+    args = parameter_symbols() if spec.args is None else tuple(spec.args)
+    exprs = [_cheapest(sp.sympify(e)) if spec.cheapest else sp.sympify(e) for e in spec.exprs]
+    if int(np.prod(spec.shape)) != len(exprs):
+        raise ValueError("shape does not match the number of expressions")
+    f = sp.lambdify(args, exprs, modules="numpy", cse=True)
+    return {
+        "source": inspect.getsource(f),
+        "args": [str(a) for a in args],
+        "shape": list(spec.shape),
+        "dtype": np.dtype(spec.dtype).kind,
+        "meta": spec.meta,
+    }
+
+
+@cache
+def _namespace() -> dict:
+    """The globals SymPy's lambdify gives NumPy-printed code (``modules="numpy"``)."""
+    ns: dict = {"I": 1j}
+    exec("import numpy; from numpy import *; from numpy.linalg import *", ns)  # noqa: S102 (fixed text)
+    ns.update({"builtins": builtins, "range": range})
+    return ns
+
+
+def _kernel(payload: dict) -> Callable:
+    """The broadcasting kernel of a payload (its source compiled in lambdify's namespace)."""
+    ns = dict(_namespace())
+    exec(compile(payload["source"], "<qcar_sym kernel>", "exec"), ns)  # noqa: S102 (our own generated source)
+    f = ns["_lambdifygenerated"]
+    args = tuple(payload["args"])
+    shape = tuple(payload["shape"])
+    dtype = complex if payload["dtype"] == "c" else float
+    n = int(np.prod(shape))
+
+    def kernel(*values):
+        if len(values) != len(args):
+            raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(args)})")
+        # Scalars stay scalars (NumPy broadcasts inside the generated code), so a
+        # scalar argument costs no array operations; results are broadcast on writing.
+        arrays = [np.asarray(v, dtype=dtype) for v in values]
+        batch = np.broadcast_shapes(*(a.shape for a in arrays))
+        out = np.empty((n, *batch), dtype=dtype)
+        for i, v in enumerate(f(*arrays)):
+            out[i] = v
+        return np.moveaxis(out, 0, -1).reshape(batch + shape)
+
+    kernel.__doc__ = f"Lambdified kernel of {n} expression(s) in ({', '.join(args)})."
+    return kernel
+
+
+def compiled(name: str, build: Callable[[], Spec], files: tuple[str, ...] = ()) -> tuple[Callable, dict]:
+    """Kernel ``name`` and its ``meta``: from the disk cache, or ``build()`` and stored.
+
+    ``files`` are extra source files of the key (a model's own file).  A cached entry
+    that fails to compile is rebuilt, never raised.
+    """
+    key = disk.source_key(files)
+    payload = disk.load(name, key)
+    if payload is not None:
+        try:
+            k = _kernel(payload)
+            disk.STATS.hits += 1
+            return k, payload["meta"]
+        except Exception:  # a foreign or damaged entry: derive again
+            disk.STATS.rebuilt += 1
+    disk.STATS.misses += 1
+    payload = _generate(build())
+    disk.store(name, key, payload)
+    return _kernel(payload), payload["meta"]
+
+
 def lambdify_array(
-    exprs: Sequence[sp.Expr], shape: tuple[int, ...], args=None, dtype=float, cheapest: bool = True
+    exprs: Sequence, shape: tuple[int, ...], args=None, dtype=float, cheapest: bool = False
 ) -> Callable:
-    """Compile expressions into one broadcasting NumPy function.
+    """Compile expressions into one broadcasting NumPy function (not cached on disk).
 
     Parameters
     ----------
@@ -99,41 +211,33 @@ def lambdify_array(
     dtype
         Dtype of inputs and result (``complex`` for kernels evaluated at poles).
     cheapest
-        Rewrite each expression in its cheapest form first (:func:`_cheapest`); the
-        generic model kernels skip it (``cse`` alone), it costs derivation time.
+        Rewrite each expression in its cheapest form first (:func:`_cheapest`).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x, y = sp.symbols("x y")
+    >>> lambdify_array([x + y, x * y], (2,), args=(x, y))(2.0, [1.0, 3.0]).tolist()
+    [[3.0, 2.0], [5.0, 6.0]]
     """
-    args = parameter_symbols() if args is None else tuple(args)
-    exprs = [_cheapest(sp.sympify(e)) if cheapest else sp.sympify(e) for e in exprs]
-    if int(np.prod(shape)) != len(exprs):
-        raise ValueError("shape does not match the number of expressions")
-    f = sp.lambdify(args, exprs, modules="numpy", cse=True)
-    n = len(exprs)
-
-    def kernel(*values):
-        if len(values) != len(args):
-            raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(map(str, args))})")
-        # Scalars stay scalars (NumPy broadcasts inside the generated code), so a
-        # scalar argument costs no array operations; results are broadcast on writing.
-        arrays = [np.asarray(v, dtype=dtype) for v in values]
-        batch = np.broadcast_shapes(*(a.shape for a in arrays))
-        out = np.empty((n, *batch), dtype=dtype)
-        for i, v in enumerate(f(*arrays)):
-            out[i] = v
-        return np.moveaxis(out, 0, -1).reshape(batch + tuple(shape))
-
-    kernel.__doc__ = f"Lambdified kernel of {n} expression(s) in ({', '.join(map(str, args))})."
-    return kernel
+    return _kernel(_generate(Spec(exprs, tuple(shape), args, dtype, cheapest)))
 
 
-def _flat(m: sp.Matrix) -> list[sp.Expr]:
+def _flat(m) -> list:
     return list(m)
 
 
 @cache
 def state_space() -> Callable:
     """Kernel returning ``(A, B)``: shapes (..., 4, 4) and (..., 4, 2) (eq. 20-22)."""
-    A, B = D.state_space()
-    f = lambdify_array(_flat(A) + _flat(B), (24,))
+
+    def build():
+        from .. import derivation as D
+
+        A, B = D.state_space()
+        return Spec(_flat(A) + _flat(B), (24,), cheapest=True)
+
+    f, _ = compiled("quarter.state_space", build)
 
     def kernel(*p):
         v = f(*p)
@@ -145,8 +249,14 @@ def state_space() -> Callable:
 @cache
 def output_matrices(name: str) -> Callable:
     """Kernel returning ``(C, D)`` of one output: shapes (..., 1, 4) and (..., 1, 2)."""
-    C, Dm = D.state_space_outputs(name)
-    f = lambdify_array(_flat(C) + _flat(Dm), (6,))
+
+    def build():
+        from .. import derivation as D
+
+        C, Dm = D.state_space_outputs(name)
+        return Spec(_flat(C) + _flat(Dm), (6,), cheapest=True)
+
+    f, _ = compiled(f"quarter.output_matrices.{name}", build)
 
     def kernel(*p):
         v = f(*p)
@@ -158,28 +268,38 @@ def output_matrices(name: str) -> Callable:
 @cache
 def transfer_function(key: str) -> Callable:
     """Kernel returning ``(num, den)`` coefficient arrays, descending powers of s."""
-    num, den = D.transfer_function(key)
-    nc, dc = num.all_coeffs(), den.all_coeffs()
-    f = lambdify_array(nc + dc, (len(nc) + len(dc),))
+    k = polynomial_pairs_kernel((key,), lambda: [_tf(key)], name=f"quarter.transfer_function.{key}")
+    return lambda *p: k(*p)[key]
 
-    def kernel(*p):
-        v = f(*p)
-        return v[..., : len(nc)], v[..., len(nc) :]
 
-    return kernel
+def _tf(key: str):
+    from .. import derivation as D
+
+    return D.transfer_function(key)
 
 
 @cache
 def characteristic_polynomial() -> Callable:
     """Kernel returning det Z(s) coefficients (..., 5), descending powers of s."""
-    return lambdify_array(D.characteristic_polynomial().all_coeffs(), (5,))
+
+    def build():
+        from .. import derivation as D
+
+        return Spec(D.characteristic_polynomial().all_coeffs(), (5,), cheapest=True)
+
+    return compiled("quarter.characteristic_polynomial", build)[0]
 
 
 @cache
 def mck() -> Callable:
     """Kernel returning ``(M, C, K, E)``, each (..., 2, 2) (eq. 3-6)."""
-    mats = D.mck()
-    f = lambdify_array([e for m in mats for e in m], (16,))
+
+    def build():
+        from .. import derivation as D
+
+        return Spec([e for m in D.mck() for e in m], (16,), cheapest=True)
+
+    f, _ = compiled("quarter.mck", build)
 
     def kernel(*p):
         v = f(*p)
@@ -190,23 +310,41 @@ def mck() -> Callable:
 
 
 @cache
-def transfer_functions(keys: tuple[str, ...] = D.TRANSFER_FUNCTIONS) -> Callable:
+def transfer_functions(keys: tuple[str, ...] = TRANSFER_FUNCTIONS) -> Callable:
     """One kernel for several transfer functions (shared subexpressions computed once).
 
     Returns a function of the parameters giving ``{key: (num, den)}``.
     """
-    return polynomial_pairs_kernel(keys, [D.transfer_function(k) for k in keys])
+    keys = tuple(keys)
+    return polynomial_pairs_kernel(
+        keys, lambda: [_tf(k) for k in keys], name=f"quarter.transfer_functions.{','.join(keys)}"
+    )
 
 
-def polynomial_pairs_kernel(keys, polys, args=None, cheapest: bool = True) -> Callable:
+def polynomial_pairs_kernel(
+    keys, polys, args=None, cheapest: bool = True, name: str | None = None, files=()
+) -> Callable:
     """One kernel for several ``(num, den)`` polynomial pairs in s: ``{key: (num, den)}``.
 
     Coefficients in descending powers; every pair's coefficients are lambdified together
-    (``cse`` shares the subexpressions).  ``args`` as in :func:`lambdify_array`.
+    (``cse`` shares the subexpressions).  ``polys`` is the list of pairs or, with a cache
+    ``name``, a function returning it (called only on a cache miss); ``args`` as in
+    :func:`lambdify_array`, ``files`` as in :func:`compiled`.
     """
-    sizes = [(len(n.all_coeffs()), len(d.all_coeffs())) for n, d in polys]
-    exprs = [c for n, d in polys for c in (*n.all_coeffs(), *d.all_coeffs())]
-    f = lambdify_array(exprs, (len(exprs),), args=args, cheapest=cheapest)
+
+    def build():
+        pairs = polys() if callable(polys) else polys
+        sizes = [(len(n.all_coeffs()), len(d.all_coeffs())) for n, d in pairs]
+        exprs = [c for n, d in pairs for c in (*n.all_coeffs(), *d.all_coeffs())]
+        a = args() if callable(args) else args
+        return Spec(exprs, (len(exprs),), a, cheapest=cheapest, meta={"sizes": sizes})
+
+    if name is None:
+        spec = build()
+        f, sizes = _kernel(_generate(spec)), spec.meta["sizes"]
+    else:
+        f, meta = compiled(name, build, files)
+        sizes = meta["sizes"]
 
     def kernel(*p):
         v = f(*p)

@@ -3,6 +3,8 @@
 Every kernel takes the model's parameters in its table order (``model.parameter_names``,
 SI units) as scalars or broadcasting arrays; output kernels take gravity ``g`` [m/s^2]
 after them.  Sizes come from the model: n coordinates, m_u actuators, m_r road inputs.
+Kernels come from the disk cache, keyed also on the model's own file
+(:func:`qcar_sym.kernels.compiled`); the derivation is imported only on a miss.
 """
 
 from __future__ import annotations
@@ -12,9 +14,9 @@ from functools import cache
 
 import numpy as np
 
-from ..derivation import model as DM
 from ..models import get as get_model
-from . import lambdify_array, polynomial_pairs_kernel
+from . import Spec, compiled, polynomial_pairs_kernel
+from .disk import model_files
 
 __all__ = ["characteristic_polynomial", "matrices", "output_rows", "sensor_rows", "transfer_functions"]
 
@@ -29,13 +31,31 @@ def _split(v: np.ndarray, shapes) -> list[np.ndarray]:
     return out
 
 
+def _DM():
+    from ..derivation import model as DM
+
+    return DM
+
+
+def _files(name: str) -> tuple[str, ...]:
+    return model_files(get_model(name))
+
+
+def _params(name: str, gravity: bool = False) -> tuple:
+    DM = _DM()
+    return (*DM.parameter_symbols(name), DM.symbols(name).g) if gravity else DM.parameter_symbols(name)
+
+
 @cache
 def _matrices(name: str) -> Callable:
-    X = DM.matrices(name)
-    mats = (X.M, X.C, X.K, X.F, X.Gk, X.Gc)
-    exprs = [e for m in mats for e in m]
-    f = lambdify_array(exprs, (len(exprs),), args=DM.parameter_symbols(name), cheapest=False)
-    shapes = [m.shape for m in mats]
+    def build():
+        X = _DM().matrices(name)
+        mats = (X.M, X.C, X.K, X.F, X.Gk, X.Gc)
+        exprs = [e for m in mats for e in m]
+        return Spec(exprs, (len(exprs),), _params(name), meta={"shapes": [list(m.shape) for m in mats]})
+
+    f, meta = compiled(f"model.{name}.matrices", build, _files(name))
+    shapes = [tuple(s) for s in meta["shapes"]]
 
     def kernel(*p):
         return tuple(_split(f(*p), shapes))
@@ -57,16 +77,20 @@ def matrices(model) -> Callable:
     return _matrices(get_model(model).name)
 
 
+_PARTS = ("Cq", "Cv", "Ca", "Dr", "Drd", "Du")
+
+
 @cache
 def _outputs(name: str, names: tuple[str, ...]) -> Callable:
-    rows = DM.output_rows(name)
-    parts = ("Cq", "Cv", "Ca", "Dr", "Drd", "Du")
-    mats = [getattr(rows[o], k) for k in parts for o in names]
-    exprs = [e for m in mats for e in m]
-    args = (*DM.parameter_symbols(name), DM.symbols(name).g)
-    f = lambdify_array(exprs, (len(exprs),), args=args, cheapest=False)
-    widths = [getattr(rows[names[0]], k).shape[1] for k in parts]
-    shapes = [(len(names), w) for w in widths]
+    def build():
+        rows = _DM().output_rows(name)
+        mats = [getattr(rows[o], k) for k in _PARTS for o in names]
+        exprs = [e for m in mats for e in m]
+        widths = [getattr(rows[names[0]], k).shape[1] for k in _PARTS]
+        return Spec(exprs, (len(exprs),), _params(name, gravity=True), meta={"widths": widths})
+
+    f, meta = compiled(f"model.{name}.outputs.{','.join(names)}", build, _files(name))
+    shapes = [(len(names), w) for w in meta["widths"]]
 
     def kernel(*p):
         v = f(*p)
@@ -76,7 +100,7 @@ def _outputs(name: str, names: tuple[str, ...]) -> Callable:
             size = sh[0] * sh[1]
             out.append(v[..., k : k + size].reshape(*batch, *sh))
             k += size
-        return dict(zip(parts, out, strict=True))
+        return dict(zip(_PARTS, out, strict=True))
 
     return kernel
 
@@ -92,19 +116,22 @@ def output_rows(model, names=None) -> Callable:
 
 @cache
 def _sensors(name: str) -> Callable:
-    rows = DM.sensor_rows(name)
-    acts = tuple(rows)
-    exprs = [e for a in acts for m in rows[a] for e in m]
-    f = (
-        lambdify_array(exprs, (max(len(exprs), 1),), args=DM.parameter_symbols(name), cheapest=False)
-        if exprs
-        else None
-    )
-    n = len(DM.symbols(name).q)
+    model = get_model(name)
+    acts = tuple(a.name for a in model.actuators)
+    n = len(model.coordinates)
+    if not acts:
+        return lambda *p: (acts, np.zeros((0, n)), np.zeros((0, n)))
+
+    def build():
+        rows = _DM().sensor_rows(name)
+        if tuple(rows) != acts:
+            raise AssertionError(f"sensor rows of {name!r} are not in actuator order")
+        exprs = [e for a in acts for m in rows[a] for e in m]
+        return Spec(exprs, (len(exprs),), _params(name))
+
+    f, _ = compiled(f"model.{name}.sensors", build, _files(name))
 
     def kernel(*p):
-        if f is None:
-            return acts, np.zeros((0, n)), np.zeros((0, n))
         v = f(*p).reshape(len(acts), 2, n)
         return acts, v[:, 0], v[:, 1]
 
@@ -118,9 +145,14 @@ def sensor_rows(model) -> Callable:
 
 @cache
 def _tfs(name: str, keys: tuple[str, ...]) -> Callable:
-    polys = [DM.transfer_function(name, k) for k in keys]
-    args = (*DM.parameter_symbols(name), DM.symbols(name).g)
-    return polynomial_pairs_kernel(keys, polys, args=args, cheapest=False)
+    return polynomial_pairs_kernel(
+        keys,
+        lambda: [_DM().transfer_function(name, k) for k in keys],
+        args=lambda: _params(name, gravity=True),
+        cheapest=False,
+        name=f"model.{name}.tfs.{','.join(keys)}",
+        files=_files(name),
+    )
 
 
 def transfer_functions(model, keys) -> Callable:
@@ -130,12 +162,11 @@ def transfer_functions(model, keys) -> Callable:
 
 @cache
 def _charpoly(name: str) -> Callable:
-    return lambdify_array(
-        DM.characteristic_polynomial(name).all_coeffs(),
-        (len(DM.characteristic_polynomial(name).all_coeffs()),),
-        args=DM.parameter_symbols(name),
-        cheapest=False,
-    )
+    def build():
+        c = _DM().characteristic_polynomial(name).all_coeffs()
+        return Spec(c, (len(c),), _params(name))
+
+    return compiled(f"model.{name}.charpoly", build, _files(name))[0]
 
 
 def characteristic_polynomial(model) -> Callable:

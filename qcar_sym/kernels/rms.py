@@ -2,10 +2,11 @@
 
 Arguments: the five parameters in :data:`qcar_sym.symbols.PARAMETERS` order (SI), then
 q (white road-velocity intensity, m^2/s; q = pi R V) and g (m/s^2).  Outputs in
-:data:`qcar_sym.derivation.rms.RMS_OUTPUTS` order: body acceleration [m/s^2],
-suspension working space [m], dynamic tyre load / static weight [-].  ``variant`` is
-``"exact"`` (Lyapunov, :mod:`qcar_sym.derivation.rms`) or ``"paper"`` (eq. 29-31 as
-printed; its tyre-load formula has no 1/g^2, so g is ignored there).
+:data:`qcar_sym.names.RMS_OUTPUTS` order, or the ``outputs`` asked for: body
+acceleration [m/s^2], suspension working space [m], dynamic tyre load / static weight
+[-].  ``variant`` is ``"exact"`` (Lyapunov, :mod:`qcar_sym.derivation.rms`) or
+``"paper"`` (eq. 29-31 as printed; its tyre-load formula has no 1/g^2, so g is ignored
+there).  Kernels come from the disk cache (:func:`qcar_sym.kernels.compiled`).
 """
 
 from __future__ import annotations
@@ -13,11 +14,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import cache
 
-import sympy as sp
-
-from ..derivation import rms as DR
-from ..symbols import parameter_symbols
-from . import lambdify_array
+from ..errors import UnknownName
+from ..names import RMS_OUTPUTS
+from . import Spec, compiled
 
 __all__ = ["VARIANTS", "rms", "rms_and_gradient"]
 
@@ -25,32 +24,71 @@ VARIANTS = ("exact", "paper")
 
 
 def _args():
+    from ..derivation import rms as DR
+    from ..symbols import parameter_symbols
+
     return (*parameter_symbols(), DR.q, DR.g)
 
 
-def _values(variant: str):
-    if variant == "exact":
-        # sqrt of the variance kept as one square root (see kernels._cheapest)
-        return [sp.Pow(sp.together(DR.variance(n)), sp.S.Half, evaluate=False) for n in DR.RMS_OUTPUTS]
-    if variant == "paper":
-        from ..paper_rms import variance_in_q
+def _check(variant: str, outputs) -> tuple[str, ...]:
+    if variant not in VARIANTS:
+        raise UnknownName(f"unknown RMS variant {variant!r}; choose one of {', '.join(VARIANTS)}")
+    outputs = RMS_OUTPUTS if outputs is None else tuple(outputs)
+    for n in outputs:
+        if n not in RMS_OUTPUTS:
+            raise UnknownName(f"unknown RMS output {n!r}; choose one of {', '.join(RMS_OUTPUTS)}")
+    return outputs
 
-        return [sp.sqrt(variance_in_q(n)) for n in DR.RMS_OUTPUTS]
-    raise KeyError(f"unknown RMS variant {variant!r}; choose one of {', '.join(VARIANTS)}")
+
+def _values(variant: str, outputs: tuple[str, ...]) -> list:
+    import sympy as sp
+
+    if variant == "exact":
+        from ..derivation import rms as DR
+
+        # sqrt of the variance kept as one square root (see kernels._cheapest)
+        return [sp.Pow(sp.together(DR.variance(n)), sp.S.Half, evaluate=False) for n in outputs]
+    from ..paper_rms import variance_in_q
+
+    return [sp.sqrt(variance_in_q(n)) for n in outputs]
+
+
+def rms(variant: str = "exact", outputs=None) -> Callable:
+    """Kernel ``(m1, m2, cs, k1, k2, q, g) -> (..., len(outputs))`` of RMS values (eq. 29-31).
+
+    ``outputs``: a subset of :data:`~qcar_sym.names.RMS_OUTPUTS` (default all three);
+    only those are computed.
+
+    Examples
+    --------
+    >>> from qcar_sym.kernels.rms import rms
+    >>> round(float(rms("exact", ["suspension_travel"])(240, 36, 980, 16000, 160000, 1e-3, 9.81)[0]), 6)
+    0.011867
+    """
+    return _rms(variant, _check(variant, outputs))
 
 
 @cache
-def rms(variant: str = "exact") -> Callable:
-    """Kernel ``(m1, m2, cs, k1, k2, q, g) -> (..., 3)`` of RMS values (eq. 29-31)."""
-    return lambdify_array(_values(variant), (3,), args=_args())
+def _rms(variant: str, outputs: tuple[str, ...]) -> Callable:
+    def build():
+        return Spec(_values(variant, outputs), (len(outputs),), _args(), cheapest=True)
+
+    return compiled(f"quarter.rms.{variant}.{','.join(outputs)}", build)[0]
 
 
 @cache
 def rms_and_gradient(variant: str = "exact") -> Callable:
     """Kernel returning RMS values (..., 3) and exact Jacobian (..., 3, 5) d rms / d p."""
-    vals = _values(variant)
-    grads = [e for n in DR.RMS_OUTPUTS for e in DR.gradient(n, paper=variant == "paper")]
-    f = lambdify_array([*vals, *grads], (18,), args=_args())
+    _check(variant, None)
+
+    def build():
+        from ..derivation import rms as DR
+
+        vals = _values(variant, RMS_OUTPUTS)
+        grads = [e for n in RMS_OUTPUTS for e in DR.gradient(n, paper=variant == "paper")]
+        return Spec([*vals, *grads], (18,), _args(), cheapest=True)
+
+    f, _ = compiled(f"quarter.rms_and_gradient.{variant}", build)
 
     def kernel(*a):
         v = f(*a)

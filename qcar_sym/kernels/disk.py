@@ -1,0 +1,231 @@
+"""On-disk cache of generated kernel source, keyed on the source that derives it.
+
+A kernel is derived in SymPy and lambdified once; the generated Python source (plus
+the sizes the kernel needs to split its result) is stored as one JSON entry.  The key
+is a hash of every file that takes part in deriving kernels (the symbol table, the
+derivation and kernel modules, the model's own file) together with the SymPy and
+Python versions and :data:`FORMAT`, so an entry written by another commit, another
+SymPy or another Python is never used.  A cached kernel runs the same code as a fresh
+one: a derived kernel is also compiled from the source text it stores, so the two
+give bit-identical numbers.
+
+Where: ``$QCAR_SYM_CACHE_DIR`` if set, else the user cache directory of
+:mod:`platformdirs`.  Writes are atomic (temporary file, then :func:`os.replace`).  A
+corrupt, foreign or stale entry is ignored and rebuilt; a missing, read-only or full
+directory only makes the next process slower.  Nothing here imports SymPy.
+
+Examples
+--------
+>>> from qcar_sym.kernels import disk as cache
+>>> cache.entry_name("quarter.state_space", cache.source_key()).endswith(".json")
+True
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from functools import cache as _memo
+from pathlib import Path
+
+__all__ = ["ENV", "FORMAT", "STATS", "CacheInfo", "clear", "directory", "info", "load", "source_key", "store"]
+
+#: Environment variable naming the cache directory.
+ENV = "QCAR_SYM_CACHE_DIR"
+#: Version of the entry layout; bump it when the entry format changes.
+FORMAT = 1
+_PKG = Path(__file__).resolve().parent.parent
+#: Files (relative to the package) whose source derives kernels; directories mean all
+#: their ``*.py``.  A model's own file is added to the key of its kernels.
+SOURCES = (
+    "symbols.py",
+    "names.py",
+    "paper_rms.py",
+    "derivation",
+    "kernels",
+    "models/__init__.py",
+    "models/base.py",
+)
+
+
+@dataclass
+class Stats:
+    """What this process did with the cache (for ``cache info`` and the tests)."""
+
+    hits: int = 0
+    misses: int = 0
+    rebuilt: int = 0  # entries present but unusable (corrupt, foreign key, failing source)
+    write_errors: int = 0
+    last_error: str = ""
+
+
+STATS = Stats()
+
+
+def directory() -> Path:
+    """The cache directory (``$QCAR_SYM_CACHE_DIR`` or the platformdirs user cache)."""
+    env = os.environ.get(ENV)
+    if env:
+        return Path(env).expanduser()
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("qcar_sym", appauthor=False))
+
+
+def _files(rel: str) -> list[Path]:
+    p = _PKG / rel
+    return sorted(p.glob("*.py")) if p.is_dir() else [p]
+
+
+@_memo
+def _file_digest(path: str) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+@_memo
+def _versions() -> str:
+    from importlib.metadata import version
+
+    return f"sympy {version('sympy')}; python {sys.version_info[0]}.{sys.version_info[1]}; format {FORMAT}"
+
+
+def source_key(extra_files: tuple[str, ...] = ()) -> str:
+    """Hash of the deriving source (:data:`SOURCES` plus ``extra_files``) and versions."""
+    h = hashlib.sha256(_versions().encode())
+    paths = [p for rel in SOURCES for p in _files(rel)] + [Path(f) for f in extra_files]
+    for p in sorted(set(paths)):
+        h.update(p.name.encode())
+        h.update(_file_digest(str(p)).encode())
+    return h.hexdigest()
+
+
+def entry_name(name: str, key: str) -> str:
+    """File name of the entry of kernel ``name`` under source key ``key``."""
+    return hashlib.sha256(f"{name}\0{key}".encode()).hexdigest()[:40] + ".json"
+
+
+def _digest(payload: dict) -> str:
+    body = json.dumps({k: v for k, v in payload.items() if k != "digest"}, sort_keys=True)
+    return hashlib.sha256(body.encode()).hexdigest()
+
+
+def load(name: str, key: str) -> dict | None:
+    """The stored payload of kernel ``name`` under ``key``, or None (absent or unusable)."""
+    path = directory() / entry_name(name, key)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError:
+        return None
+    try:
+        payload = json.loads(text)
+        ok = (
+            isinstance(payload, dict)
+            and payload.get("format") == FORMAT
+            and payload.get("name") == name
+            and payload.get("key") == key
+            and isinstance(payload.get("source"), str)
+            and payload.get("digest") == _digest(payload)
+        )
+    except (ValueError, RecursionError):
+        ok = False
+    if not ok:
+        STATS.rebuilt += 1
+        return None
+    return payload
+
+
+def store(name: str, key: str, payload: dict) -> bool:
+    """Write an entry atomically; False (and nothing raised) when the directory is unusable."""
+    payload = {**payload, "format": FORMAT, "name": name, "key": key}
+    payload["digest"] = _digest(payload)
+    d = directory()
+    tmp = None
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".json")
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(payload, f, sort_keys=True)
+        os.replace(tmp, d / entry_name(name, key))
+        return True
+    except OSError as e:
+        STATS.write_errors += 1
+        STATS.last_error = f"{type(e).__name__}: {e}"
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        return False
+
+
+@dataclass(frozen=True)
+class CacheInfo:
+    """State of the cache directory (``python -m qcar_sym cache info``)."""
+
+    directory: str
+    exists: bool
+    writable: bool
+    entries: int
+    current: int  # entries whose key is today's source key
+    bytes: int
+    key: str
+    names: tuple[str, ...] = field(default=())  # kernels of today's key, sorted
+
+
+def info() -> CacheInfo:
+    """Count the entries (and those of today's source) without loading a kernel."""
+    d = directory()
+    files = sorted(d.glob("*.json")) if d.is_dir() else []
+    key = source_key()
+    today = {key, *_model_keys()}
+    current, size, names = 0, 0, []
+    for f in files:
+        try:
+            size += f.stat().st_size
+            payload = json.loads(f.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(payload, dict) and payload.get("format") == FORMAT and payload.get("key") in today:
+            current += 1
+            names.append(str(payload.get("name")))
+    writable = os.access(d, os.W_OK) if d.is_dir() else os.access(_first_existing(d), os.W_OK)
+    return CacheInfo(str(d), d.is_dir(), writable, len(files), current, size, key, tuple(sorted(names)))
+
+
+def _model_keys() -> set[str]:
+    """Today's keys of every registered model's kernels."""
+    from ..models import get, names
+
+    return {source_key(model_files(get(n))) for n in names()}
+
+
+def model_files(model) -> tuple[str, ...]:
+    """The file that defines ``model`` (added to its kernels' key)."""
+    mod = sys.modules.get(model.build.__module__)
+    f = getattr(mod, "__file__", None)
+    return (str(Path(f).resolve()),) if f else ()
+
+
+def _first_existing(p: Path) -> Path:
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p
+
+
+def clear() -> int:
+    """Delete every entry (and left-over temporary files); the number of entries deleted."""
+    d = directory()
+    n = 0
+    if not d.is_dir():
+        return 0
+    for f in [*d.glob("*.json"), *d.glob(".tmp-*")]:
+        try:
+            f.unlink()
+            n += f.suffix == ".json" and not f.name.startswith(".tmp-")
+        except OSError:
+            pass
+    return n
