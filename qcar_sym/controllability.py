@@ -12,9 +12,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import linear
-from .names import INPUTS
 from .kernels import analysis as KA
 from .kernels import output_matrices
+from .names import INPUTS
 from .params import QuarterCar
 
 __all__ = ["companion_realisation", "ctrb", "matlab_ssdata", "obsv", "physical", "rank"]

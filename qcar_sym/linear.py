@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from . import names as D
 from . import kernels
+from . import names as D
 from .params import QuarterCar
 
 __all__ = [

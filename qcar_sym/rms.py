@@ -15,8 +15,8 @@ import math
 import numpy as np
 
 from . import linear, road
-from .names import RMS_OUTPUTS
 from .errors import InputError
+from .names import RMS_OUTPUTS
 from .params import QuarterCar, check_arrays
 from .symbols import GRAVITY as _G
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import names as D
 from . import linear
+from . import names as D
 from .params import QuarterCar
 from .symbols import PARAMETERS, info
 

@@ -20,10 +20,10 @@ __all__ = [
     "TABLE",
     "info",
     "parameter_symbols",
-    "s",
+    "s",  # noqa: F822 (module __getattr__)
     "signal",
     "sym",
-    "t",
+    "t",  # noqa: F822 (module __getattr__)
 ]
 
 

@@ -39,7 +39,9 @@ def natural_frequencies_squared() -> Callable:
 @cache
 def hurwitz() -> Callable:
     """Kernel: (..., 4) Hurwitz minors H1..H4 of det Z(s)."""
-    return compiled("quarter.hurwitz", lambda: Spec(list(_X().hurwitz_determinants()), (4,), cheapest=True))[0]
+    return compiled("quarter.hurwitz", lambda: Spec(list(_X().hurwitz_determinants()), (4,), cheapest=True))[
+        0
+    ]
 
 
 @cache
