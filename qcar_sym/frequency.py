@@ -7,7 +7,6 @@ metre of road (m/m, (m/s^2)/m, N/m), phase in degrees, w in rad/s.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from . import linear
 from .errors import InputError
@@ -34,6 +33,8 @@ def resonance_peaks(car: QuarterCar, key: str, w_min: float = 0.1, w_max: float 
 
     Returns a list of ``(w_peak [rad/s], |H| at the peak)``, low frequency first.
     """
+    from scipy.optimize import minimize_scalar
+
     w = np.geomspace(w_min, w_max, n)
     mag, _ = frequency_response(car, key, w)
     peaks = []

@@ -153,7 +153,11 @@ class LinearModel:
     def _modes(self):
         M, _, K, *_ = self.matrices
         w2, u = sla.eigh(K, M)
-        idx = np.argmax(np.abs(u), axis=0)
+        # sign: the first of the largest entries positive; "largest" to 1e-9 relative, so
+        # that modes with equal entries (a warp mode: +-a at four wheels) do not take
+        # their sign from round-off
+        a = np.abs(u)
+        idx = np.argmax(a >= (1 - 1e-9) * a.max(axis=0), axis=0)
         u = u * np.sign(u[idx, np.arange(u.shape[1])])
         return np.sqrt(np.clip(w2, 0.0, None)), u
 
@@ -164,7 +168,7 @@ class LinearModel:
 
     @property
     def mode_shapes(self) -> np.ndarray:
-        """Mass-normalised mode shapes (columns; largest entry of each column positive)."""
+        """Mass-normalised mode shapes (columns; the first largest entry of each column positive)."""
         return self._modes[1]
 
     @property

@@ -9,7 +9,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.signal as sig
 
 from . import linear
 from .params import QuarterCar
@@ -46,6 +45,8 @@ def poles_by_convolution(car: QuarterCar) -> dict[str, np.ndarray]:
 def residues(car: QuarterCar, key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Partial fractions ``num/den = sum r_i/(s - p_i) + k(s)`` of one transfer function."""
     num, den = linear.transfer_function(car, key)
+    import scipy.signal as sig  # imported when used (it costs 0.7 s)
+
     return sig.residue(num, den)
 
 
@@ -60,6 +61,8 @@ def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
     """
     A, B = linear.state_space(car)
     C = np.eye(4)[:2]
+    import scipy.signal as sig  # imported when used (it costs 0.7 s)
+
     num, den = sig.ss2tf(A, B[:, [0]], C, np.zeros((2, 1)))
     num = np.where(np.abs(num) < 1e-9 * np.abs(num).max(), 0.0, num)  # round-off of exact zeros
     flat = np.trim_zeros(num.flatten(order="F"), "f")

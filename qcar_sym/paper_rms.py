@@ -9,20 +9,22 @@ printed (strings, to keep the printed digits).
 from __future__ import annotations
 
 from functools import cache
-
-import sympy as sp
+from typing import TYPE_CHECKING
 
 from .symbols import parameter_symbols, sym
+
+if TYPE_CHECKING:
+    import sympy as sp
 
 __all__ = [
     "EQ33_BOUNDS",
     "EQ33_LIMITS",
-    "R",
+    "R",  # noqa: F822 (module __getattr__)
     "SEC11_R",
     "SEC11_SPEED",
     "SEC13_CLAIMS",
     "TAB3",
-    "V",
+    "V",  # noqa: F822 (module __getattr__)
     "bracket",
     "eq29",
     "eq30",
@@ -30,9 +32,14 @@ __all__ = [
     "variance_in_q",
 ]
 
+
 #: The paper's irregularity coefficient (printed unit m^3) and speed (m/s).
-R = sym("R")  # road irregularity coefficient (symbol table)
-V = sym("V")  # speed [m/s]
+# ``R`` and ``V`` are the symbols of the table, created (with SymPy) on first use.
+def __getattr__(name: str):
+    if name in ("R", "V"):
+        return sym(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 #: Sec. 11: "40 m/s", "6.5 x 10^-6 m^3".
 SEC11_SPEED = "40"
@@ -105,6 +112,8 @@ def _p():
 def bracket(eq: int) -> sp.Expr:
     """The bracket ``[...]`` of eq. 29 (= 32), 30 or 31 as printed (multiplies pi R V)."""
     m1, m2, cs, k1, k2 = _p()
+    import sympy as sp
+
     half = sp.Rational(1, 2)
     if eq in (29, 32):
         return k2 * cs / (2 * m1 ** sp.Rational(3, 2) * k1**half) + (m1 + m2) * k1**2 / (2 * cs * m1**2)
@@ -121,7 +130,9 @@ def bracket(eq: int) -> sp.Expr:
 
 
 def _sigma(eq: int) -> sp.Expr:
-    return sp.sqrt(sp.pi * R * V * bracket(eq))
+    import sympy as sp
+
+    return sp.sqrt(sp.pi * sym("R") * sym("V") * bracket(eq))
 
 
 def eq29() -> sp.Expr:

@@ -11,12 +11,11 @@ import numpy as np
 import scipy.linalg as sla
 
 from . import linear
-from . import paper as _paper
 from .kernels import analysis as KA
 from .params import QuarterCar
 
 __all__ = [
-    "PAPER_K",
+    "PAPER_K",  # noqa: F822 (module __getattr__)
     "closed_loop_poles",
     "is_positive_definite",
     "lyapunov",
@@ -24,8 +23,15 @@ __all__ = [
     "routh_hurwitz",
 ]
 
-#: The state-feedback gain of sec. 4 (N/m, N/m, N s/m, N s/m on zk, zp, zk', zp').
-PAPER_K = np.array([[float(k) for k in _paper.SEC4_K]])
+
+def __getattr__(name: str):
+    # PAPER_K: the state-feedback gain of sec. 4 (N/m, N/m, N s/m, N s/m on zk, zp, zk',
+    # zp'), read from :mod:`qcar_sym.paper` when first asked for.
+    if name == "PAPER_K":
+        from . import paper
+
+        return np.array([[float(k) for k in paper.SEC4_K]])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def is_positive_definite(P: np.ndarray) -> bool:
@@ -65,8 +71,9 @@ def paper_lyapunov_check(car: QuarterCar) -> dict:
     return {"C": C, "det": float(np.linalg.det(C)), "eigenvalues": np.linalg.eigvalsh(C)}
 
 
-def closed_loop_poles(car: QuarterCar, K: np.ndarray = PAPER_K) -> np.ndarray:
-    """Eigenvalues of ``A - B_fa K`` (state feedback through the actuator force)."""
+def closed_loop_poles(car: QuarterCar, K: np.ndarray | None = None) -> np.ndarray:
+    """Eigenvalues of ``A - B_fa K`` (state feedback through the actuator force; default K: sec. 4's)."""
+    K = __getattr__("PAPER_K") if K is None else K
     A, B = linear.state_space(car)
     return linear.sort_poles(np.linalg.eigvals(A - B[:, [0]] @ np.atleast_2d(K)))
 

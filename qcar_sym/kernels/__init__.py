@@ -185,6 +185,8 @@ def compiled(name: str, build: Callable[[], Spec], files: tuple[str, ...] = ()) 
     if payload is not None:
         try:
             k = _kernel(payload)
+            with np.errstate(all="ignore"):  # a trial call: the stored source must run
+                k(*([1.0] * len(payload["args"])))
             disk.STATS.hits += 1
             return k, payload["meta"]
         except Exception:  # a foreign or damaged entry: derive again

@@ -1,0 +1,53 @@
+"""``cache``: the on-disk cache of derived kernels (``info``, ``clear``).
+
+The cache lives in ``$QCAR_SYM_CACHE_DIR`` or the user cache directory; see
+:mod:`qcar_sym.kernels.disk`.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict
+
+ORDER = 95
+
+
+def run(args) -> int:
+    from ..kernels import disk
+
+    if args.action == "clear":
+        n = disk.clear()
+        print(f"removed {n} cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
+        return 0
+    i = disk.info()
+    if args.json:
+        print(json.dumps(asdict(i), indent=2))
+        return 0
+    state = "writable" if i.writable else "not writable (kernels are derived in every process)"
+    print(f"directory: {i.directory} ({'exists' if i.exists else 'not created yet'}, {state})")
+    print(
+        f"entries: {i.entries} ({i.current} of today's source, {i.entries - i.current} stale), {i.bytes} bytes"
+    )
+    print(f"source key: {i.key[:16]} (hash of the deriving source, SymPy and Python versions)")
+    for name in i.names:
+        print(f"  {name}")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "cache",
+        help="the on-disk cache of derived kernels: info or clear",
+        description=(
+            "Derived kernels are stored as generated source, keyed on a hash of the source that "
+            "derives them and the SymPy version. 'info' shows where and what; 'clear' deletes all "
+            "entries (they are derived again when next needed). QCAR_SYM_CACHE_DIR overrides the "
+            "directory."
+        ),
+        epilog="example: python -m qcar_sym cache info",
+    )
+    p.add_argument(
+        "action", choices=("info", "clear"), help="info: show the cache; clear: delete its entries"
+    )
+    p.add_argument("--json", action="store_true", help="info as one JSON object")
+    p.set_defaults(func=run)
