@@ -10,9 +10,14 @@ import sympy as sp
 
 from . import paper_rms
 from .derivation import rms as DR
+from .derivation.zero import is_zero
 from .dimensions import Dim, format_dimension, is_homogeneous, term_dimensions
+from .diskcache import persistent
 
-__all__ = ["EQUATION", "compare", "exact_bracket", "rational_dimension"]
+__all__ = ["EQUATION", "compare", "exact_bracket", "printed_over_exact", "rational_dimension"]
+
+#: Files of this comparison (they join the disk-cache key of its results).
+_SOURCES = ("rms_compare.py", "dimensions.py")
 
 #: Paper equation of each RMS output.
 EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
@@ -42,6 +47,7 @@ def _terms(expr: sp.Expr) -> list[sp.Expr]:
     return list(sp.Add.make_args(sp.expand(expr, deep=False)))
 
 
+@persistent(sources=_SOURCES)
 def compare(name: str) -> list[dict]:
     """Rows ``{"side", "term", "dimension", "in_other"}`` for the printed and the exact bracket.
 
@@ -60,7 +66,7 @@ def compare(name: str) -> list[dict]:
                     "side": side,
                     "term": term,
                     "dimension": format_dimension(rational_dimension(term)),
-                    "in_other": any(sp.simplify(term - o) == 0 for o in other),
+                    "in_other": any(is_zero(term - o) for o in other),
                 }
             )
     return rows
@@ -75,6 +81,12 @@ def _split_tyre(expr: sp.Expr) -> list[sp.Expr]:
         -k2 * k1 * m2 / (cs * m1 * (m1 + m2)),
         cs * k2 / (2 * m1**2),
     ]
-    if sp.simplify(sum(terms) - expr) != 0:
+    if not is_zero(sum(terms) - expr):
         raise AssertionError("the four-term layout of the exact tyre-load variance does not add up")
     return terms
+
+
+@persistent(sources=_SOURCES)
+def printed_over_exact(name: str) -> sp.Expr:
+    """``printed bracket / exact bracket`` of one RMS output, simplified."""
+    return sp.simplify(paper_rms.bracket(EQUATION[name]) / exact_bracket(name))

@@ -26,15 +26,42 @@ def test_pole_set_distance_is_order_free():
     assert modal.pole_set_distance(a, a * (1 + 1e-6)) == pytest.approx(1e-6 / (1 + 1e-6))
 
 
+def _pencil_condition(A, B):
+    """Largest relative condition number of the eigenvalues of the pencil (A, B)."""
+    w, vl, vr = sla.eig(A, B, left=True, right=True)
+    na, nb = np.linalg.norm(A, 2), np.linalg.norm(B, 2)
+    return max(
+        (na + abs(lam) * nb)
+        * np.linalg.norm(vr[:, i])
+        * np.linalg.norm(vl[:, i])
+        / (abs(lam) * abs(vl[:, i].conj() @ B @ vr[:, i]))
+        for i, lam in enumerate(w)
+    )
+
+
+def _root_condition(f, roots):
+    """Largest relative condition number of the roots of polynomial f (Wilkinson)."""
+    n, df = len(f) - 1, np.polyder(f)
+    return max(
+        np.sum(np.abs(f) * np.abs(r) ** np.arange(n, -1, -1)) / (abs(r) * abs(np.polyval(df, r)))
+        for r in roots
+    )
+
+
 @given(cars())
 def test_three_pole_methods_agree(car):
+    # each route within 1e-9 or, for ill-conditioned cars, within its own error bound
+    # (unit round-off times the condition number of the problem it solves, x10 / x1000
+    # for the rounding of the pencil entries / of the polynomial coefficients)
     ref = np.linalg.eigvals(linear.state_space(car)[0])
-    for p in (
-        modal.poles_by_convolution(car)["poles"],
-        modal.poles_by_residue(car)["poles"],
-        modal.poles_by_generalised_eig(car)["poles"],
-    ):
-        assert _match(p, ref) < 1e-9
+    eps = np.finfo(float).eps
+    conv = modal.poles_by_convolution(car)
+    tol_poly = max(1e-9, 1e3 * eps * _root_condition(conv["f"], ref))
+    g = modal.poles_by_generalised_eig(car)
+    tol_pencil = max(1e-9, 10 * eps * _pencil_condition(g["A"], g["B"]))
+    assert _match(conv["poles"], ref) < tol_poly
+    assert _match(modal.poles_by_residue(car)["poles"], ref) < tol_poly
+    assert _match(g["poles"], ref) < tol_pencil
 
 
 def test_convolution_route_is_det_z_by_hand():

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from qcar_sym import diskcache as disk
 from qcar_sym import kernels as K
-from qcar_sym.kernels import disk
 
 ROOT = Path(__file__).resolve().parent.parent
 x, y = sp.symbols("x y", positive=True)

@@ -13,8 +13,8 @@ PKG = Path(__file__).resolve().parent.parent / "qcar_sym"
 #: module -> the qcar_sym modules it may import (the tiers below it)
 ALLOWED = {
     "models": {"models"},
-    "derivation.model": {"models"},
-    "kernels.model": {"models", "derivation", "kernels"},
+    "derivation.model": {"models", "diskcache"},
+    "kernels.model": {"models", "derivation", "kernels", "diskcache"},
     "vehicle": {"models"},
     "lti": {"models", "kernels", "vehicle", "rms"},
     "road_rms": {"models", "kernels", "vehicle", "lti", "rms"},

@@ -1,7 +1,7 @@
 """``cache``: the on-disk cache of derived kernels (``info``, ``clear``).
 
 The cache lives in ``$QCAR_SYM_CACHE_DIR`` or the user cache directory; see
-:mod:`qcar_sym.kernels.disk`.
+:mod:`qcar_sym.diskcache`.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ ORDER = 95
 
 
 def run(args) -> int:
-    from ..kernels import disk
+    from .. import diskcache as disk
 
     if args.action == "clear":
         n = disk.clear()

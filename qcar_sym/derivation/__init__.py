@@ -15,6 +15,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..diskcache import persistent
 from ..names import COORDINATES, INPUTS, OUTPUTS, STATES, TRANSFER_FUNCTIONS
 from ..symbols import s, signal, sym, t
 
@@ -61,7 +62,7 @@ def energies() -> tuple[sp.Expr, sp.Expr, sp.Expr, tuple[sp.Expr, sp.Expr]]:
     return T, V, R, Q
 
 
-@cache
+@persistent
 def equations_of_motion() -> tuple[sp.Expr, sp.Expr]:
     """Lagrange's equations with Rayleigh dissipation, as residuals ``= 0``.
 
@@ -76,7 +77,7 @@ def equations_of_motion() -> tuple[sp.Expr, sp.Expr]:
     return tuple(res)
 
 
-@cache
+@persistent
 def newton_equations() -> tuple[sp.Expr, sp.Expr]:
     """Newton's second law on the two free bodies, residuals ``m a - sum F = 0``.
 
@@ -102,7 +103,7 @@ def _linear_coeffs(exprs, variables) -> sp.Matrix:
     return J
 
 
-@cache
+@persistent
 def mck() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     """Mass, damping, stiffness and input matrices (eq. 2-6).
 
@@ -117,7 +118,7 @@ def mck() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     return M, C, K, E
 
 
-@cache
+@persistent
 def state_space() -> tuple[sp.Matrix, sp.Matrix]:
     """``x' = A x + B u`` with x = (zk, zp, zk', zp'), u = (fa, zr) (eq. 20-22)."""
     M, C, K, E = mck()
@@ -148,7 +149,7 @@ def _check_output(name: str) -> None:
         raise KeyError(f"unknown output {name!r}; choose one of {', '.join(OUTPUTS)}")
 
 
-@cache
+@persistent
 def state_space_outputs(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     """Output row ``y = C x + D u`` for one output name (accelerations eliminated)."""
     _check_output(name)
@@ -163,14 +164,14 @@ def state_space_outputs(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     return row[:, :4], row[:, 4:]
 
 
-@cache
+@persistent
 def laplace_matrix() -> tuple[sp.Matrix, sp.Matrix]:
     """``Z(s) q(s) = E u(s)`` with ``Z = M s^2 + C s + K`` (the corrected eq. 24)."""
     M, C, K, E = mck()
     return (M * s**2 + C * s + K).applyfunc(sp.expand), E
 
 
-@cache
+@persistent
 def characteristic_polynomial() -> sp.Poly:
     """``det Z(s)`` as a polynomial in s (the denominator of eq. 25)."""
     Z, _ = laplace_matrix()
@@ -188,7 +189,7 @@ def _laplace(expr: sp.Expr) -> sp.Expr:
     return expr.subs({signal(n): sym(n) for n in ("zk", "zp", "zr", "fa")})
 
 
-@cache
+@persistent
 def transfer_function(key: str) -> tuple[sp.Poly, sp.Poly]:
     """Transfer function ``"output/input"`` as (numerator, denominator) polynomials.
 

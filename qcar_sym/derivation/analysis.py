@@ -9,10 +9,9 @@
 
 from __future__ import annotations
 
-from functools import cache
-
 import sympy as sp
 
+from ..diskcache import persistent
 from ..symbols import PARAMETERS, s, sym
 from . import INPUTS, characteristic_polynomial, mck, state_space, state_space_outputs
 
@@ -31,7 +30,7 @@ __all__ = [
 lam = sp.Symbol("lambda", positive=True)
 
 
-@cache
+@persistent
 def natural_frequencies_squared() -> tuple[sp.Expr, sp.Expr]:
     """``w1^2 <= w2^2``: roots of ``det(K - lambda M) = 0`` (sec. 3, ``eig(k, m)``).
 
@@ -45,7 +44,7 @@ def natural_frequencies_squared() -> tuple[sp.Expr, sp.Expr]:
     return 2 * c / (-b + root), (-b + root) / (2 * a)
 
 
-@cache
+@persistent
 def hurwitz_determinants() -> tuple[sp.Expr, ...]:
     """Leading principal minors of the Hurwitz matrix of det Z(s) (a4 s^4 + ... + a0).
 
@@ -56,7 +55,7 @@ def hurwitz_determinants() -> tuple[sp.Expr, ...]:
     return tuple(sp.factor(H[:k, :k].det()) for k in range(1, 5))
 
 
-@cache
+@persistent
 def stability_proof() -> dict[str, sp.Expr]:
     """Each Routh-Hurwitz condition with its factored form.
 
@@ -71,7 +70,7 @@ def stability_proof() -> dict[str, sp.Expr]:
     return conds
 
 
-@cache
+@persistent
 def ctrb(input_name: str = "fa") -> sp.Matrix:
     """Controllability matrix ``[B, AB, A^2 B, A^3 B]`` of one input (eq. 26)."""
     if input_name not in INPUTS:
@@ -84,13 +83,13 @@ def ctrb(input_name: str = "fa") -> sp.Matrix:
     return sp.Matrix.hstack(*cols)
 
 
-@cache
+@persistent
 def ctrb_det(input_name: str = "fa") -> sp.Expr:
     """``det ctrb`` factored: rank is lost exactly where it vanishes."""
     return sp.factor(ctrb(input_name).det())
 
 
-@cache
+@persistent
 def obsv(output_name: str = "zk") -> sp.Matrix:
     """Observability matrix ``[C; CA; CA^2; CA^3]`` of one output (eq. 27)."""
     A, _ = state_space()
@@ -101,13 +100,13 @@ def obsv(output_name: str = "zk") -> sp.Matrix:
     return sp.Matrix.vstack(*rows)
 
 
-@cache
+@persistent
 def obsv_det(output_name: str = "zk") -> sp.Expr:
     """``det obsv`` factored."""
     return sp.factor(obsv(output_name).det())
 
 
-@cache
+@persistent
 def pole_sensitivity() -> tuple[sp.Expr, ...]:
     """``dp/d(theta) = -(dP/d theta)/(dP/ds)`` at a simple root p of P = det Z(s).
 
@@ -119,7 +118,7 @@ def pole_sensitivity() -> tuple[sp.Expr, ...]:
     return tuple(sp.factor(-sp.diff(P, sym(n)) / dPds) for n in PARAMETERS)
 
 
-@cache
+@persistent
 def natural_frequency_log_sensitivity() -> tuple[tuple[sp.Expr, ...], tuple[sp.Expr, ...]]:
     """``d ln w_i / d ln theta = theta/(2 w_i^2) d(w_i^2)/d theta`` for both modes.
 

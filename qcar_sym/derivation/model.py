@@ -19,6 +19,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..diskcache import persistent
 from ..errors import InputError, UnknownName
 from ..models import get as get_model
 from ..models.base import Definition, Symbols
@@ -120,7 +121,7 @@ def _dt(expr: sp.Expr, S: Symbols) -> sp.Expr:
     return out
 
 
-@cache
+@persistent(model_arg=True)
 def _eom(name: str) -> tuple[sp.Expr, ...]:
     S, d = _symbols(name), _definition(name)
     L = d.T - d.V
@@ -145,7 +146,7 @@ def _jacobian(exprs, variables) -> sp.Matrix:
     return J
 
 
-@cache
+@persistent(model_arg=True)
 def _matrices(name: str) -> Matrices:
     m, S = get_model(name), _symbols(name)
     n, nu, nr = len(m.coordinates), len(m.actuators), len(m.roads)
@@ -161,7 +162,7 @@ def matrices(model) -> Matrices:
     return _matrices(_name(model))
 
 
-@cache
+@persistent(model_arg=True)
 def _output_rows(name: str) -> dict[str, OutputRow]:
     m, S, d = get_model(name), _symbols(name), _definition(name)
     groups = [S.q, S.v, S.a, S.r, S.rd, S.u]
@@ -183,7 +184,7 @@ def output_rows(model) -> dict[str, OutputRow]:
     return _output_rows(_name(model))
 
 
-@cache
+@persistent(model_arg=True)
 def _sensor_rows(name: str) -> dict[str, tuple[sp.Matrix, sp.Matrix]]:
     m, S, d = get_model(name), _symbols(name), _definition(name)
     q = list(S.q.values())
@@ -200,7 +201,7 @@ def sensor_rows(model) -> dict[str, tuple[sp.Matrix, sp.Matrix]]:
     return _sensor_rows(_name(model))
 
 
-@cache
+@persistent(model_arg=True)
 def _laplace(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     X = _matrices(name)
     Z = (X.M * s**2 + X.C * s + X.K).applyfunc(sp.expand)
@@ -221,7 +222,7 @@ def _require_symbolic(name: str) -> None:
         )
 
 
-@cache
+@persistent(model_arg=True)
 def _charpoly(name: str) -> sp.Poly:
     _require_symbolic(name)
     Z, _ = _laplace(name)
@@ -233,13 +234,13 @@ def characteristic_polynomial(model) -> sp.Poly:
     return _charpoly(_name(model))
 
 
-@cache
+@persistent(model_arg=True)
 def _adjugate(name: str) -> sp.Matrix:
     Z, _ = _laplace(name)
     return Z.adjugate(method="berkowitz").applyfunc(sp.expand)
 
 
-@cache
+@persistent(model_arg=True)
 def _tf(name: str, key: str) -> tuple[sp.Poly, sp.Poly]:
     _require_symbolic(name)
     m = get_model(name)
@@ -269,7 +270,7 @@ def transfer_function(model, key: str) -> tuple[sp.Poly, sp.Poly]:
 HURWITZ_SYMBOLIC_MAX_DOF = 3
 
 
-@cache
+@persistent(model_arg=True)
 def _hurwitz(name: str) -> tuple[sp.Expr, ...]:
     if len(get_model(name).coordinates) > HURWITZ_SYMBOLIC_MAX_DOF:
         raise InputError(
@@ -284,7 +285,9 @@ def _hurwitz(name: str) -> tuple[sp.Expr, ...]:
             k = 2 * (j + 1) - (i + 1)
             if 0 <= k <= n:
                 H[i, j] = c[k]
-    return tuple(sp.expand(H[:k, :k].det(method="berkowitz")) for k in range(1, n + 1))
+    # Berkowitz's division-free determinants, not expanded: expanding the 3-DOF car's
+    # degree-6 minors into monomials takes over 30 s and changes no value
+    return tuple(H[:k, :k].det(method="berkowitz") for k in range(1, n + 1))
 
 
 def hurwitz_minors(model) -> tuple[sp.Expr, ...]:

@@ -15,6 +15,7 @@ from functools import cache
 
 import sympy as sp
 
+from ..diskcache import persistent
 from ..names import RMS_OUTPUTS
 from ..symbols import parameter_symbols, sym
 from . import state_space, state_space_outputs
@@ -45,7 +46,7 @@ def _check(name: str) -> None:
         raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(RMS_OUTPUTS)}")
 
 
-@cache
+@persistent
 def road_velocity_model() -> tuple[sp.Matrix, sp.Matrix, dict[str, sp.Matrix]]:
     """``(A, b, {output: c})`` of ``xi' = A xi + b zr'``, ``y = c xi`` (checked identities)."""
     A, B = state_space()
@@ -63,7 +64,7 @@ def road_velocity_model() -> tuple[sp.Matrix, sp.Matrix, dict[str, sp.Matrix]]:
     return A, b, rows
 
 
-@cache
+@persistent
 def covariance() -> sp.Matrix:
     """Stationary covariance P of xi for unit intensity (q = 1): ``A P + P A^T + b b^T = 0``."""
     A, b, _ = road_velocity_model()
@@ -79,7 +80,7 @@ def covariance() -> sp.Matrix:
     return P.subs(dict(zip(unknowns.values(), sol, strict=True))).applyfunc(sp.factor)
 
 
-@cache
+@persistent
 def unit_variance(name: str) -> sp.Expr:
     """Variance per unit road-velocity intensity, ``sigma^2 / q`` (tyre force in N^2 s/m^2)."""
     _check(name)
@@ -104,7 +105,7 @@ def rms(name: str) -> sp.Expr:
     return sp.sqrt(variance(name))
 
 
-@cache
+@persistent
 def gradient(name: str, paper: bool = False) -> tuple[sp.Expr, ...]:
     """Exact ``d rms / d p`` for p in (m1, m2, cs, k1, k2): ``(d var / d p) / (2 rms)``.
 

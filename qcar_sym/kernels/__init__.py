@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .. import diskcache as disk
 from ..names import TRANSFER_FUNCTIONS
-from . import disk
 
 if TYPE_CHECKING:
     import sympy as sp

@@ -14,9 +14,9 @@ from functools import cache
 
 import numpy as np
 
+from ..diskcache import model_files
 from ..models import get as get_model
 from . import Spec, compiled, polynomial_pairs_kernel
-from .disk import model_files
 
 __all__ = ["characteristic_polynomial", "matrices", "output_rows", "sensor_rows", "transfer_functions"]
 

@@ -175,9 +175,9 @@ class Zero(Rule):
     """A symbolic or numeric difference that must vanish (SymPy decides)."""
 
     def holds(self, value) -> bool:
-        if isinstance(value, sp.MatrixBase):
-            return all(sp.simplify(e) == 0 for e in value)
-        return sp.simplify(sp.sympify(value)) == 0
+        from ..derivation.zero import is_zero
+
+        return is_zero(value)
 
     def flip(self, value):
         if self.holds(value):

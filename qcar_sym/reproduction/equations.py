@@ -75,14 +75,14 @@ def _eq2():
     c = _ctx()
     fa, zr = signal("fa"), signal("zr")
     derived = c["E"] * sp.Matrix([fa, zr])
-    d = sp.simplify(paper.eq2_forcing() - derived)
+    d = paper.eq2_forcing() - derived  # judged by Zero (is_zero)
     return dict(value=d, derived=derived, ours=f"right side {list(derived)}")
 
 
 def _mat(i, name):
     def f():
         printed = paper.eq3_5()[i]
-        d = (printed - _ctx()[name]).applyfunc(sp.simplify)
+        d = printed - _ctx()[name]  # judged by Zero (is_zero)
         return dict(value=d, printed=printed, ours=str(_ctx()[name].tolist()))
 
     return f
@@ -90,7 +90,7 @@ def _mat(i, name):
 
 def _eq6():
     road = _ctx()["E"][:, 1]
-    return dict(value=(paper.eq6_road() - road).applyfunc(sp.simplify), ours=str(road.tolist()))
+    return dict(value=paper.eq6_road() - road, ours=str(road.tolist()))
 
 
 def _eq7():
@@ -124,7 +124,7 @@ def _eq21():
     eom = _ctx()["eom"][0]  # m1 zk'' + ... - fa = 0
     derived = sp.solve(eom, sp.diff(zk, (t, 2)))[0]
     return dict(
-        value=sp.simplify(x3p - derived),
+        value=x3p - derived,
         dotted=sp.simplify(dotted - derived),
         dims=_dims(sp.diff(x3p, zk)),
         ours=f"d(x3')/d(zk) printed mixes {_dims(sp.diff(x3p, zk))}",
@@ -136,7 +136,7 @@ def _eq22():
     x = sp.Matrix(sp.symbols("x1:5"))
     u = sp.Matrix(sp.symbols("fa zr"))
     derived = (A[3, :] * x + B[3, :] * u)[0]
-    return dict(value=sp.simplify(paper.eq22() - derived), ours=f"{list(A[3, :])} + {list(B[3, :])}")
+    return dict(value=paper.eq22() - derived, ours=f"{list(A[3, :])} + {list(B[3, :])}")
 
 
 def _eq23():
@@ -162,7 +162,7 @@ def _eq25():
     c = _ctx()
     derived = c["num_zr"].as_expr() / c["den"].as_expr()
     return dict(
-        value=sp.simplify(paper.eq25() - derived),
+        value=paper.eq25() - derived,
         ours=f"{sp.factor(c['num_zr'].as_expr())}/({c['den'].as_expr()})",
     )
 
@@ -171,10 +171,10 @@ def _eq25_label():
     Z = _ctx()["Z"]
     x1, x2, xr = sp.symbols("x1 x2 xr")
     sol = sp.solve(list(Z * sp.Matrix([x1, x2]) - sp.Matrix([0, sym("k2") * xr])), [x1, x2])
-    x1_over_x2 = sp.simplify(sol[x1] / sol[x2])
+    x1_over_x2 = sp.factor(sp.cancel(sol[x1] / sol[x2]))
     return dict(
-        value=sp.simplify(paper.eq25() - x1_over_x2),
-        x1_over_x2=sp.factor(x1_over_x2),
+        value=paper.eq25() - x1_over_x2,
+        x1_over_x2=x1_over_x2,
         ours="x1(s)/xr(s) = zk/zr",
     )
 

@@ -44,6 +44,15 @@ def widths() -> dict[str, float]:
 
 
 @cache
+def _passive_bump(duration: float):
+    """The passive car on the bump (shared by the shapes compared)."""
+    from ..params import QuarterCar
+    from ..simulate import simulate_road
+
+    return simulate_road(QuarterCar.paper(), "bump", "passive", duration=duration, fs=FS)
+
+
+@cache
 def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
     """Passive vs FLC (``input_width=width``) on the bump: RMS/peak per window, limit cycle, tyre load."""
     from ..baselines import Fuzzy
@@ -52,7 +61,7 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
     from ..simulate import simulate_road
 
     car = QuarterCar.paper()
-    p = simulate_road(car, "bump", "passive", duration=duration, fs=FS)
+    p = _passive_bump(duration)
     f = simulate_road(car, "bump", Fuzzy(FuzzyController(input_width=width)), duration=duration, fs=FS)
     out = {"width": width, "windows": {}}
     for T in WINDOWS:

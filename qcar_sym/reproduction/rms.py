@@ -773,13 +773,15 @@ def _formula_reason(name: str, eq: int):
 
     def f(c) -> str:
         from ..dimensions import format_dimension
-        from ..rms_compare import compare, exact_bracket, rational_dimension
+        from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact, rational_dimension
 
         terms = compare(name)
         pap = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "paper" and not t["in_other"]]
         ex = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "exact" and not t["in_other"]]
         text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
-        ratio = sp.simplify(paper_rms.bracket(eq) / exact_bracket(name))
+        if EQUATION[name] != eq:
+            raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
+        ratio = printed_over_exact(name)
         if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
             text += f" (printed / exact = {ratio})"
         if name == "tyre_load_ratio":

@@ -1,4 +1,4 @@
-"""On-disk cache of generated kernel source, keyed on the source that derives it.
+"""On-disk cache of derived expressions and generated kernel source, keyed on the source.
 
 A kernel is derived in SymPy and lambdified once; the generated Python source (plus
 the sizes the kernel needs to split its result) is stored as one JSON entry.  The key
@@ -7,7 +7,8 @@ derivation and kernel modules, the model's own file) together with the SymPy and
 Python versions and :data:`FORMAT`, so an entry written by another commit, another
 SymPy or another Python is never used.  A cached kernel runs the same code as a fresh
 one: a derived kernel is also compiled from the source text it stores, so the two
-give bit-identical numbers.
+give bit-identical numbers.  Derived SymPy expressions (:func:`persistent`) are stored
+pickled; an unpickled expression is equal to, and prints as, the derived one.
 
 Where: ``$QCAR_SYM_CACHE_DIR`` if set, else the user cache directory of
 :mod:`platformdirs`.  Writes are atomic (temporary file, then :func:`os.replace`).  A
@@ -16,7 +17,7 @@ directory only makes the next process slower.  Nothing here imports SymPy.
 
 Examples
 --------
->>> from qcar_sym.kernels import disk as cache
+>>> from qcar_sym import diskcache as cache
 >>> cache.entry_name("quarter.state_space", cache.source_key()).endswith(".json")
 True
 """
@@ -26,19 +27,33 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import pickle
 import sys
 import tempfile
 from dataclasses import dataclass, field
 from functools import cache as _memo
+from functools import wraps
 from pathlib import Path
 
-__all__ = ["ENV", "FORMAT", "STATS", "CacheInfo", "clear", "directory", "info", "load", "source_key", "store"]
+__all__ = [
+    "persistent",
+    "ENV",
+    "FORMAT",
+    "STATS",
+    "CacheInfo",
+    "clear",
+    "directory",
+    "info",
+    "load",
+    "source_key",
+    "store",
+]
 
 #: Environment variable naming the cache directory.
 ENV = "QCAR_SYM_CACHE_DIR"
 #: Version of the entry layout; bump it when the entry format changes.
 FORMAT = 1
-_PKG = Path(__file__).resolve().parent.parent
+_PKG = Path(__file__).resolve().parent
 #: Files (relative to the package) whose source derives kernels; directories mean all
 #: their ``*.py``.  A model's own file is added to the key of its kernels.
 SOURCES = (
@@ -49,6 +64,7 @@ SOURCES = (
     "kernels",
     "models/__init__.py",
     "models/base.py",
+    "diskcache.py",
 )
 
 
@@ -180,6 +196,7 @@ def info() -> CacheInfo:
     """Count the entries (and those of today's source) without loading a kernel."""
     d = directory()
     files = sorted(d.glob("*.json")) if d.is_dir() else []
+    pickles = sorted(d.glob("*.pkl")) if d.is_dir() else []
     key = source_key()
     today = {key, *_model_keys()}
     current, size, names = 0, 0, []
@@ -192,13 +209,24 @@ def info() -> CacheInfo:
         if isinstance(payload, dict) and payload.get("format") == FORMAT and payload.get("key") in today:
             current += 1
             names.append(str(payload.get("name")))
+    for f in pickles:
+        try:
+            size += f.stat().st_size
+            with open(f, "rb") as fh:
+                head = pickle.load(fh)  # the header: (format, name, key)
+        except Exception:
+            continue
+        if isinstance(head, tuple) and len(head) == 3 and head[0] == FORMAT and head[2] in today:
+            current += 1
+            names.append(str(head[1]))
+    files = files + pickles
     writable = os.access(d, os.W_OK) if d.is_dir() else os.access(_first_existing(d), os.W_OK)
     return CacheInfo(str(d), d.is_dir(), writable, len(files), current, size, key, tuple(sorted(names)))
 
 
 def _model_keys() -> set[str]:
     """Today's keys of every registered model's kernels."""
-    from ..models import get, names
+    from .models import get, names
 
     return {source_key(model_files(get(n))) for n in names()}
 
@@ -222,10 +250,99 @@ def clear() -> int:
     n = 0
     if not d.is_dir():
         return 0
-    for f in [*d.glob("*.json"), *d.glob(".tmp-*")]:
+    for f in [*d.glob("*.json"), *d.glob("*.pkl"), *d.glob(".tmp-*")]:
         try:
             f.unlink()
-            n += f.suffix == ".json" and not f.name.startswith(".tmp-")
+            n += f.suffix in (".json", ".pkl") and not f.name.startswith(".tmp-")
         except OSError:
             pass
     return n
+
+
+def _pickle_name(name: str, key: str) -> str:
+    return entry_name(name, key)[:-5] + ".pkl"
+
+
+def _load_pickle(name: str, key: str):
+    path = directory() / _pickle_name(name, key)
+    try:
+        fh = open(path, "rb")
+    except OSError:
+        return _MISSING
+    with fh:
+        try:
+            head = pickle.load(fh)
+            if head != (FORMAT, name, key):
+                raise ValueError("foreign entry")
+            return pickle.load(fh)
+        except Exception:  # truncated, garbage, foreign: derive again
+            STATS.rebuilt += 1
+            return _MISSING
+
+
+def _store_pickle(name: str, key: str, value) -> None:
+    d = directory()
+    tmp = None
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".pkl")
+        with os.fdopen(fd, "wb") as f:
+            pickle.dump((FORMAT, name, key), f)
+            pickle.dump(value, f)
+        os.replace(tmp, d / _pickle_name(name, key))
+    except (OSError, pickle.PicklingError, TypeError, AttributeError) as e:
+        STATS.write_errors += 1
+        STATS.last_error = f"{type(e).__name__}: {e}"
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+_MISSING = object()
+
+
+def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = ()):
+    """``functools.cache`` that also keeps results on disk (derived SymPy expressions).
+
+    Arguments must be hashable and have a stable ``repr`` (names, tuples of names);
+    with ``model_arg`` the first argument is a model name whose file joins the key;
+    ``sources`` (paths relative to the package) join the key too (callers outside
+    :data:`SOURCES`).
+
+    Examples
+    --------
+    >>> from qcar_sym.diskcache import persistent
+    >>> @persistent
+    ... def square(n):
+    ...     return n * n
+    >>> square(12)
+    144
+    """
+
+    def wrap(f):
+        label = f"sym.{f.__module__}.{f.__qualname__}"
+
+        @_memo
+        @wraps(f)
+        def cached(*args, **kwargs):
+            files = tuple(str(_PKG / s) for s in sources)
+            if model_arg:
+                from .models import get
+
+                files += model_files(get(args[0]))
+            key = source_key(files)
+            name = f"{label}{args!r}{sorted(kwargs.items())!r}"
+            value = _load_pickle(name, key)
+            if value is not _MISSING:
+                STATS.hits += 1
+                return value
+            STATS.misses += 1
+            value = f(*args, **kwargs)
+            _store_pickle(name, key, value)
+            return value
+
+        return cached
+
+    return wrap(fn) if fn is not None else wrap
