@@ -237,7 +237,7 @@ def state_space() -> Callable:
         from .. import derivation as D
 
         A, B = D.state_space()
-        return Spec(_flat(A) + _flat(B), (24,), cheapest=True)
+        return Spec(_flat(A) + _flat(B), (24,))
 
     f, _ = compiled("quarter.state_space", build)
 
@@ -256,7 +256,7 @@ def output_matrices(name: str) -> Callable:
         from .. import derivation as D
 
         C, Dm = D.state_space_outputs(name)
-        return Spec(_flat(C) + _flat(Dm), (6,), cheapest=True)
+        return Spec(_flat(C) + _flat(Dm), (6,))
 
     f, _ = compiled(f"quarter.output_matrices.{name}", build)
 
@@ -287,7 +287,7 @@ def characteristic_polynomial() -> Callable:
     def build():
         from .. import derivation as D
 
-        return Spec(D.characteristic_polynomial().all_coeffs(), (5,), cheapest=True)
+        return Spec(D.characteristic_polynomial().all_coeffs(), (5,))
 
     return compiled("quarter.characteristic_polynomial", build)[0]
 
@@ -299,7 +299,7 @@ def mck() -> Callable:
     def build():
         from .. import derivation as D
 
-        return Spec([e for m in D.mck() for e in m], (16,), cheapest=True)
+        return Spec([e for m in D.mck() for e in m], (16,))
 
     f, _ = compiled("quarter.mck", build)
 
@@ -324,7 +324,7 @@ def transfer_functions(keys: tuple[str, ...] = TRANSFER_FUNCTIONS) -> Callable:
 
 
 def polynomial_pairs_kernel(
-    keys, polys, args=None, cheapest: bool = True, name: str | None = None, files=()
+    keys, polys, args=None, cheapest: bool = False, name: str | None = None, files=()
 ) -> Callable:
     """One kernel for several ``(num, den)`` polynomial pairs in s: ``{key: (num, den)}``.
 

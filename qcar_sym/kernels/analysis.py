@@ -32,32 +32,26 @@ def natural_frequencies_squared() -> Callable:
     """Kernel: (..., 2) array of w1^2, w2^2 [rad^2/s^2] in closed form."""
     return compiled(
         "quarter.natural_frequencies_squared",
-        lambda: Spec(list(_X().natural_frequencies_squared()), (2,), cheapest=True),
+        lambda: Spec(list(_X().natural_frequencies_squared()), (2,)),
     )[0]
 
 
 @cache
 def hurwitz() -> Callable:
     """Kernel: (..., 4) Hurwitz minors H1..H4 of det Z(s)."""
-    return compiled("quarter.hurwitz", lambda: Spec(list(_X().hurwitz_determinants()), (4,), cheapest=True))[
-        0
-    ]
+    return compiled("quarter.hurwitz", lambda: Spec(list(_X().hurwitz_determinants()), (4,)))[0]
 
 
 @cache
 def ctrb_det(input_name: str = "fa") -> Callable:
     """Kernel: determinant of the controllability matrix of one input."""
-    return compiled(
-        f"quarter.ctrb_det.{input_name}", lambda: Spec([_X().ctrb_det(input_name)], (), cheapest=True)
-    )[0]
+    return compiled(f"quarter.ctrb_det.{input_name}", lambda: Spec([_X().ctrb_det(input_name)], ()))[0]
 
 
 @cache
 def obsv_det(output_name: str = "zk") -> Callable:
     """Kernel: determinant of the observability matrix of one output."""
-    return compiled(
-        f"quarter.obsv_det.{output_name}", lambda: Spec([_X().obsv_det(output_name)], (), cheapest=True)
-    )[0]
+    return compiled(f"quarter.obsv_det.{output_name}", lambda: Spec([_X().obsv_det(output_name)], ()))[0]
 
 
 @cache
@@ -67,7 +61,7 @@ def pole_sensitivity() -> Callable:
     def build():
         from ..symbols import parameter_symbols, s
 
-        return Spec(list(_X().pole_sensitivity()), (5,), (s, *parameter_symbols()), complex, cheapest=True)
+        return Spec(list(_X().pole_sensitivity()), (5,), (s, *parameter_symbols()), complex)
 
     return compiled("quarter.pole_sensitivity", build)[0]
 
@@ -78,6 +72,6 @@ def natural_frequency_log_sensitivity() -> Callable:
 
     def build():
         rows = _X().natural_frequency_log_sensitivity()
-        return Spec([e for r in rows for e in r], (2, 5), cheapest=True)
+        return Spec([e for r in rows for e in r], (2, 5))
 
     return compiled("quarter.natural_frequency_log_sensitivity", build)[0]
