@@ -3,6 +3,11 @@
 ``python -m qcar_sym book`` writes ``build/book/index.html`` (the notebook sequence, the
 reproduction table and links) and one HTML page per notebook, atomically.  A failing
 notebook stops the build with its name and cell (:class:`NotebookFailed`).
+
+``book --stored`` builds the pages from the outputs stored in the notebooks instead (the
+outputs strict nbval re-executes and compares); ``--execute NAME`` still runs the named
+notebooks in a fresh kernel.  A stored notebook with an error output, or a code cell that
+was never run, fails the build the same way.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ from .course import COURSE
 from .io import write_text_atomic
 from .notebooks import NotebookFailed, execute
 
-__all__ = ["NotebookFailed", "build", "evidence_link", "section_anchors"]
+__all__ = ["NotebookFailed", "build", "evidence_link", "read_stored", "section_anchors"]
 
 #: ``02-modes-and-poles.ipynb sec. 5``, ``notebooks/07-....ipynb section 1-2``: the forms
 #: the reproduction table's evidence column uses.
@@ -79,12 +84,51 @@ def evidence_link(evidence: str, anchors: dict[str, dict[str, str]]) -> str:
     return f'<a href="{e(href)}">{e(label)}</a>'
 
 
-def _index(pages: list[tuple[str, str, str]], rows, anchors=None) -> str:
+def read_stored(path: str | Path):
+    """The notebook with its stored outputs, as a run top to bottom left them.
+
+    Raises :class:`NotebookFailed` (naming the notebook and cell) when a code cell holds an
+    error output or was never executed: such a notebook is not a page of the book.
+    """
+    import nbformat
+
+    path = Path(path)
+    nb = nbformat.read(path, as_version=4)
+    for i, c in enumerate(nb.cells):
+        if c.cell_type != "code":
+            continue
+        err = next((o for o in c.get("outputs", []) if o.get("output_type") == "error"), None)
+        if err is not None:
+            raise NotebookFailed(
+                f"{path.name}: cell {i} failed: {err.get('ename', 'Error')}: {err.get('evalue', '')} "
+                "(stored output; refresh with scripts/refresh_notebooks.py)"
+            )
+        if c.get("execution_count") is None and c.source.strip():
+            raise NotebookFailed(
+                f"{path.name}: cell {i} has no stored outputs (never executed): "
+                "refresh with scripts/refresh_notebooks.py"
+            )
+    return nb
+
+
+def _index(pages: list[tuple[str, str, str]], rows, anchors=None, executed=None) -> str:
     from .reproduction.report import TOLERANCE_NOTE, summary_line
 
     e = html.escape
     anchors = anchors or {}
-    items = "\n".join(f'<li><a href="{e(href)}">{e(name)}</a>: {e(line)}</li>' for name, href, line in pages)
+    executed = {name for name, _, _ in pages} if executed is None else set(executed)
+    mark = {name: "" if name in executed else " <em>(stored outputs)</em>" for name, _, _ in pages}
+    items = "\n".join(
+        f'<li><a href="{e(href)}">{e(name)}</a>: {e(line)}{mark[name]}</li>' for name, href, line in pages
+    )
+    if len(executed) == len(pages):
+        how = "Every page below was executed in a fresh kernel when this book was built."
+    else:
+        how = (
+            "Pages marked <em>(stored outputs)</em> show the outputs stored in the notebook, which "
+            "strict nbval re-executes and compares cell by cell; the others were executed in a "
+            "fresh kernel when this book was built."
+        )
     fields = ("id", "where", "quantity", "paper", "ours", "status", "reason", "evidence")
     head = "".join(f"<th>{f}</th>" for f in fields)
 
@@ -101,7 +145,7 @@ def _index(pages: list[tuple[str, str, str]], rows, anchors=None) -> str:
 <h1>qcar_sym: the quarter-car course</h1>
 <p>The quarter-car suspension derived once in SymPy, evaluated in NumPy, and checked number by number
 against the paper <em>Optimal design and analysis of vehicle suspension system</em>.
-Every page below was executed in a fresh kernel when this book was built.</p>
+{how}</p>
 <h2>Notebooks</h2>
 <ol start="0">
 {items}
@@ -115,28 +159,45 @@ Every page below was executed in a fresh kernel when this book was built.</p>
 """
 
 
-def build(out: str | Path = "build/book", notebooks: str | Path = "notebooks", log=print) -> Path:
+def build(
+    out: str | Path = "build/book",
+    notebooks: str | Path = "notebooks",
+    log=print,
+    *,
+    use_stored: bool = False,
+    execute_names=(),
+) -> Path:
     """Execute every notebook of :data:`qcar_sym.course.COURSE` and write the book.
 
-    Returns the path of ``index.html``.  Raises :class:`NotebookFailed` (naming the
-    notebook and cell) if a notebook fails, and ``FileNotFoundError`` if one is missing.
+    With ``use_stored`` the pages show the notebooks' stored outputs (:func:`read_stored`),
+    except the notebooks named in ``execute_names`` (file names of ``COURSE``), which are
+    executed.  Returns the path of ``index.html``.  Raises :class:`NotebookFailed`
+    (naming the notebook and cell) if a notebook fails, and ``FileNotFoundError`` if one
+    is missing.
     """
     from .reproduction.report import rows_in_paper_order, write
 
+    known = [name for name, _ in COURSE]
+    unknown = [n for n in execute_names if n not in known]
+    if unknown:
+        raise ValueError(f"not course notebooks: {', '.join(unknown)}")
     out, notebooks = Path(out), Path(notebooks)
-    pages, anchors = [], {}
-    hrefs = [name.replace(".ipynb", ".html") for name, _ in COURSE]
+    pages, anchors, executed = [], {}, []
+    hrefs = [name.replace(".ipynb", ".html") for name in known]
     for i, (name, line) in enumerate(COURSE):
         path = notebooks / name
         if not path.exists():
             raise FileNotFoundError(f"notebook {name} is missing from {notebooks.as_posix()}")
-        nb = execute(path)
+        run = not use_stored or name in execute_names
+        nb = execute(path) if run else read_stored(path)
         href = hrefs[i]
         page = _page(name, nb, hrefs[i - 1] if i else None, hrefs[i + 1] if i + 1 < len(hrefs) else None)
         write_text_atomic(out / href, page)
         anchors[href.removesuffix(".html")] = section_anchors(page)
         pages.append((name, href, line))
-        log(f"executed {name}")
+        if run:
+            executed.append(name)
+        log(f"executed {name}" if run else f"stored outputs of {name}")
     rows = rows_in_paper_order()
     write(rows, out)
-    return write_text_atomic(out / "index.html", _index(pages, rows, anchors))
+    return write_text_atomic(out / "index.html", _index(pages, rows, anchors, executed))

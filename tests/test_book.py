@@ -1,4 +1,10 @@
-"""The HTML book: built by the command, opened in headless Chromium, figures present."""
+"""The HTML book: built by the command, opened in headless Chromium, figures present.
+
+The book is built once, from the notebooks' stored outputs (strict nbval executes every
+notebook and compares those outputs in the same test run), with one notebook executed
+in a fresh kernel (``--execute``), so both paths of ``book`` and the browser check run
+without executing the course a second time.
+"""
 
 import base64
 import io
@@ -11,10 +17,12 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from conftest import error_of
 
 from qcar_sym.book import NotebookFailed, build
 from qcar_sym.course import COURSE
 
+EXECUTED = "02-modes-and-poles.ipynb"  # small, with a figure
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
@@ -22,14 +30,27 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 @pytest.fixture(scope="module")
 def book(tmp_path_factory):
     out = tmp_path_factory.mktemp("book")
+    argv = [
+        "book",
+        "--out",
+        str(out),
+        "--notebooks",
+        str(ROOT / "notebooks"),
+        "--stored",
+        "--execute",
+        EXECUTED,
+    ]
     code = subprocess.run(
-        [sys.executable, "-m", "qcar_sym", "book", "--out", str(out), "--notebooks", str(ROOT / "notebooks")],
+        [sys.executable, "-m", "qcar_sym", *argv],
         capture_output=True,
         text=True,
         timeout=900,
         env={**os.environ, "PYTHONHASHSEED": "0"},
     )
     assert code.returncode == 0, code.stderr[-2000:]
+    for name, _ in COURSE:  # what the command says it did, notebook by notebook
+        done = f"executed {name}" if name == EXECUTED else f"stored outputs of {name}"
+        assert done in code.stdout.splitlines(), (name, code.stdout)
     return out
 
 
@@ -66,6 +87,30 @@ def test_index_links_every_notebook_and_shows_the_table(book, tmp_path):
     rows = re.findall(r'<tr class="(reproduced|paper-error|not-reproducible)"', html)
     assert len(rows) > 50 and {"reproduced", "paper-error"} <= set(rows)
     assert (book / "reproduction.json").exists() and (book / "reproduction.md").exists()
+    # the index says which pages show stored outputs and which were executed now
+    for name, _ in COURSE:
+        item = re.search(rf"<li><a [^>]*>{re.escape(name)}</a>.*?</li>", html, re.S).group()
+        assert ("(stored outputs)" in item) == (name != EXECUTED), item
+    assert "executed in a fresh kernel when this book was built" in html
+
+
+def test_stored_pages_show_every_stored_figure(book):
+    # independent of the HTML exporter: the PNG outputs counted in the notebook files
+    for name, _ in COURSE:
+        nb = nbformat.read(ROOT / "notebooks" / name, as_version=4)
+        pngs = [
+            o["data"]["image/png"].replace("\n", "")
+            for c in nb.cells
+            if c.cell_type == "code"
+            for o in c.outputs
+            if "image/png" in o.get("data", {})
+        ]
+        page = (book / name.replace(".ipynb", ".html")).read_text()
+        shown = [b.replace("\n", "") for b in re.findall(r'src="data:image/png;base64,([^"]+)"', page)]
+        if name == EXECUTED:
+            assert len(shown) == len(pngs), name  # executed now: the same figures, not the stored bytes
+        else:
+            assert shown == pngs, name
 
 
 def test_a_notebook_page_shows_its_figures(book, tmp_path):
@@ -87,16 +132,71 @@ def test_a_failing_notebook_fails_the_build_naming_it_and_the_cell(tmp_path):
     folder = tmp_path / "nbs"
     folder.mkdir()
     nbformat.write(nb, folder / COURSE[0][0])
-    with pytest.raises(NotebookFailed, match=r"00-overview\.ipynb: cell 1 failed: .*boom"):
-        build(tmp_path / "out", folder, log=lambda *_: None)
+    # the default path (execute every notebook), through the real command: exit 1, one line
     res = subprocess.run(
         [sys.executable, "-m", "qcar_sym", "book", "--out", str(tmp_path / "o2"), "--notebooks", str(folder)],
         capture_output=True,
         text=True,
         timeout=300,
     )
-    assert res.returncode == 1 and "00-overview.ipynb: cell 1 failed" in res.stderr
-    assert len(res.stderr.strip().splitlines()) == 1
+    assert res.returncode == 1, res.stderr
+    assert re.fullmatch(r"qcar_sym: error: 00-overview\.ipynb: cell 1 failed: .*boom.*\n", res.stderr), (
+        res.stderr
+    )
+
+
+def _stored_notebook(folder: Path, cells) -> None:
+    nb = nbformat.v4.new_notebook(cells=cells)
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    folder.mkdir()
+    nbformat.write(nb, folder / COURSE[0][0])
+
+
+def test_a_stored_error_output_fails_the_stored_build_naming_it_and_the_cell(tmp_path, capsys):
+    ok = nbformat.v4.new_code_cell("x = 1", execution_count=1)
+    bad = nbformat.v4.new_code_cell("raise ValueError('boom')", execution_count=2)
+    bad.outputs = [nbformat.v4.new_output("error", ename="ValueError", evalue="boom", traceback=[])]
+    _stored_notebook(tmp_path / "nbs", [nbformat.v4.new_markdown_cell("# t"), ok, bad])
+    with pytest.raises(NotebookFailed, match=r"00-overview\.ipynb: cell 2 failed: ValueError: boom"):
+        build(tmp_path / "out", tmp_path / "nbs", log=lambda *_: None, use_stored=True)
+    argv = ["book", "--stored", "--out", str(tmp_path / "o2"), "--notebooks", str(tmp_path / "nbs")]
+    code, out, err = error_of(argv, capsys)
+    assert code == 1 and out == "" and len(err.strip().splitlines()) == 1
+    assert err.startswith("qcar_sym: error: 00-overview.ipynb: cell 2 failed: ValueError: boom")
+
+
+def test_a_never_executed_cell_fails_the_stored_build(tmp_path):
+    cells = [nbformat.v4.new_code_cell("x = 1", execution_count=1), nbformat.v4.new_code_cell("y = 2")]
+    _stored_notebook(tmp_path / "nbs", cells)
+    with pytest.raises(NotebookFailed, match=r"00-overview\.ipynb: cell 1 has no stored outputs"):
+        build(tmp_path / "out", tmp_path / "nbs", log=lambda *_: None, use_stored=True)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--execute", EXECUTED], "--execute applies with --stored only"),
+        (["--stored", "--execute", "99-nothing"], "--execute '99-nothing' is not a course notebook"),
+    ],
+)
+def test_book_flags_one_line_exit_2(argv, message, tmp_path, capsys):
+    code, out, err = error_of(["book", "--out", str(tmp_path / "o"), *argv], capsys)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1 and message in err, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_execute_takes_the_stem_too():
+    from qcar_sym.cli.book import _notebook_name
+
+    assert _notebook_name("02-modes-and-poles") == _notebook_name(EXECUTED) == EXECUTED
+
+
+def test_index_of_an_executed_book_says_so():
+    from qcar_sym.book import _index
+
+    pages = [(name, name.replace(".ipynb", ".html"), line) for name, line in COURSE]
+    html = _index(pages, [])
+    assert "Every page below was executed in a fresh kernel" in html and "(stored outputs)" not in html
 
 
 def test_every_page_links_back_to_the_index(book):
@@ -110,14 +210,13 @@ def test_every_page_links_back_to_the_index(book):
 
 def test_evidence_links_to_the_section_it_names_in_one_format(book):
     import html as H
-
-    from qcar_sym.reproduction.report import rows_in_paper_order
+    import json
 
     index = (book / "index.html").read_text()
     links = re.findall(r'<td><a href="([^"#]+)#([^"]+)">([^<]+)</a></td></tr>', index)
     named = [
         r
-        for r in rows_in_paper_order()
+        for r in json.loads((book / "reproduction.json").read_text())  # the rows the book shows
         if re.search(r"\d\d-[a-z0-9-]+\.ipynb\s+(sec\.|section)", r["evidence"])
     ]
     assert named and len(links) == len(named)

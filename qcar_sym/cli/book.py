@@ -1,10 +1,32 @@
-"""``book``: execute every notebook in a fresh kernel and write the static HTML book."""
+"""``book``: execute every notebook in a fresh kernel and write the static HTML book.
+
+``--stored`` builds the pages from the notebooks' stored outputs instead (strict nbval
+checks those outputs); ``--execute NAME`` (repeatable, with ``--stored``) still executes
+the named notebooks.
+"""
 
 from __future__ import annotations
 
 from ..errors import InputError
+from .common import check_writable
 
 ORDER = 90
+
+
+def _notebook_name(text: str) -> str:
+    """``--execute``: a course notebook, as its file name or its stem (``02-modes-and-poles``)."""
+    import argparse
+
+    from ..course import COURSE
+
+    names = [name for name, _ in COURSE]
+    key = text.strip()
+    key = key if key.endswith(".ipynb") else key + ".ipynb"
+    if key not in names:
+        raise argparse.ArgumentTypeError(
+            f"--execute {text!r} is not a course notebook: --execute must be one of {', '.join(names)}"
+        )
+    return key
 
 
 def run(args) -> int:
@@ -13,14 +35,17 @@ def run(args) -> int:
 
     from ..book import NotebookFailed, build
 
+    if args.execute and not args.stored:
+        raise InputError("--execute applies with --stored only (without --stored every notebook is executed)")
     if not Path(args.notebooks).is_dir():
         raise InputError(
             f"--notebooks {args.notebooks!r} is not a folder: --notebooks must be an existing folder"
         )
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")
+    check_writable(Path(args.out) / "index.html")  # before any notebook runs
     try:
-        index = build(args.out, args.notebooks)
+        index = build(args.out, args.notebooks, use_stored=args.stored, execute_names=tuple(args.execute))
     except (NotebookFailed, FileNotFoundError) as exc:
         sys.stderr.write(f"qcar_sym: error: {exc}\n")
         return 1
@@ -35,12 +60,28 @@ def register(sub) -> None:
         description=(
             "Execute every course notebook in order, each in a fresh kernel, and write a static HTML "
             "book: OUT/index.html (notebook sequence, reproduction table, links) and one page per notebook. "
-            "A failing notebook fails the command with its name and cell."
+            "A failing notebook fails the command with its name and cell. With --stored the pages show "
+            "the outputs stored in the notebooks (the ones strict nbval checks) and only the notebooks "
+            "named by --execute are run."
         ),
         epilog="example: python -m qcar_sym book --out build/book",
     )
     p.add_argument("--out", default="build/book", metavar="DIR", help="output folder (default: build/book)")
     p.add_argument(
         "--notebooks", default="notebooks", metavar="DIR", help="folder of the notebooks (default: notebooks)"
+    )
+    p.add_argument(
+        "--stored",
+        action="store_true",
+        help="build the pages from the notebooks' stored outputs instead of executing them; a stored "
+        "error output or a never-run cell fails the build",
+    )
+    p.add_argument(
+        "--execute",
+        type=_notebook_name,
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="with --stored: execute this notebook anyway (file name or stem; repeatable)",
     )
     p.set_defaults(func=run)

@@ -20,6 +20,7 @@ __all__ = [
     "car_from_args",
     "check_evaluable",
     "check_finite",
+    "check_writable",
     "out_of_model_range",
     "choice",
     "finite_float",
@@ -41,6 +42,46 @@ class Parser(argparse.ArgumentParser):
     def error(self, message):
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         raise SystemExit(2)
+
+
+def check_writable(path) -> None:
+    """Fail now, before any work, if the file ``path`` could not be written later.
+
+    Creates the missing parent folders and a temporary file beside ``path``, as
+    :func:`qcar_sym.io.write_text_atomic` will, then removes all of them again (nothing
+    is left behind).  Raises :class:`qcar_sym.io.WriteError` naming ``path``, with the
+    error the real write would give (the CLI shows it as ``cannot write PATH: ...``,
+    exit 2).
+    """
+    import errno
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from ..io import WriteError
+
+    path = Path(path)
+    if path.is_dir():
+        raise WriteError(errno.EISDIR, os.strerror(errno.EISDIR), str(path))
+    if path.parent.exists() and not path.parent.is_dir():
+        raise WriteError(errno.ENOTDIR, "a parent folder is a file", str(path))
+    made = []
+    try:
+        missing = [d for d in (path.parent, *path.parent.parents) if not d.exists()]
+        for d in reversed(missing):
+            d.mkdir()
+            made.append(d)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(tmp)
+    except FileExistsError as exc:  # a parent folder exists as a file
+        raise WriteError(errno.ENOTDIR, "a parent folder is a file", str(path)) from exc
+    except OSError as exc:
+        raise WriteError(exc.errno, exc.strerror, str(path)) from exc
+    finally:
+        for d in reversed(made):
+            with contextlib.suppress(OSError):
+                d.rmdir()
 
 
 def _float(text: str) -> float:

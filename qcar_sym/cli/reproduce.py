@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from ..errors import InputError
+from .common import check_writable
 
 ORDER = 5
 
@@ -16,6 +17,7 @@ def run(args) -> int:
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")
+    check_writable(Path(args.out) / "reproduction.json")  # before the work, not after it
     rows = rows_in_paper_order()
     j, m = write(rows, args.out)
     if args.json:

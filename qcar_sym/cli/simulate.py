@@ -15,6 +15,7 @@ from .common import (
     add_car_options,
     car_from_args,
     check_finite,
+    check_writable,
     model_range,
     out_of_model_range,
     positive,
@@ -96,12 +97,15 @@ def check_sampling(args) -> None:
 
 
 def _check_args(args) -> None:
-    """Flag-only checks (before any work): sample budget, sample rate, plot file type."""
+    """Flag-only checks (before any work): sample budget, sample rate, plot file type and
+    that the plot file can be written."""
     from pathlib import Path
 
     check_sampling(args)
     if args.plot is not None and Path(args.plot).suffix.lower() != ".png":
         raise InputError(f"--plot {args.plot!r} is not a .png file: --plot must end in .png (PNG only)")
+    if args.plot is not None:
+        check_writable(args.plot)
 
 
 def _check_road_content(spec: str, zr, duration: float, fs: float, speed: float) -> None:
@@ -137,20 +141,20 @@ def _check_road_content(spec: str, zr, duration: float, fs: float, speed: float)
 
 
 def run(args) -> int:
+    _check_args(args)  # flags first: an error costs no import and no work
+    if uses_model_path(args):
+        return run_simulate(args)
     from ..baselines import CONTROLLERS, make_controller
     from ..metrics import summary
     from ..road_inputs import road_profile
     from ..simulate import simulate
 
-    _check_args(args)
-    if uses_model_path(args):
-        return run_simulate(args)
-    car = car_from_args(args)
     if args.controller not in CONTROLLERS:
         raise InputError(
             f"--controller {args.controller!r} is unknown: --controller must be one of "
             f"{', '.join(CONTROLLERS)} (any case)"
         )
+    car = car_from_args(args)
     import numpy as np
 
     _, zr, speed = road_profile(

@@ -10,7 +10,7 @@ import sys
 
 from ..errors import InputError
 from ._model_options import name_range
-from .common import MAX_SEED, check_finite, int_in_range, positive
+from .common import MAX_SEED, check_finite, check_writable, int_in_range, positive
 
 ORDER = 55
 
@@ -50,16 +50,18 @@ def _check_args(args) -> None:
         )
     if args.out is not None and not str(args.out).lower().endswith(".csv"):
         raise InputError(f"--out {args.out!r} is not a .csv file: --out must end in .csv")
+    if args.out is not None:
+        check_writable(args.out)  # before the model is built and the workers start
     if args.scheduler is not None and "://" not in args.scheduler:
         raise InputError(f"--scheduler {args.scheduler!r} is not an address: expected tcp://HOST:PORT")
 
 
 def run(args) -> int:
+    _check_args(args)  # flags first: an error costs no import and no work
     from ..baselines import CONTROLLERS
     from ..models import get
     from ..sweep import sweep
 
-    _check_args(args)
     if args.controller not in CONTROLLERS:
         raise InputError(
             f"controller {args.controller!r} is unknown: --controller must be one of {', '.join(CONTROLLERS)}"
