@@ -38,17 +38,19 @@ def test_params_file(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    ("args", "message"),
+    ("args", "message", "process"),
     [
-        (["analyse", "--json", "--m1", "-1"], "m1 = -1.0 is out of range"),
-        (["analyse", "--json", "--k2", "nan"], "k2 = nan is out of range"),
-        (["analyse", "--json", "--cs", "soft"], "invalid float value"),
-        (["analyse", "--bogus"], "unrecognized arguments"),
-        (["nonsense"], "invalid choice"),
+        # a real process for the first and the last (exit status, stdout and stderr of the
+        # interpreter); the others are the same parser errors, shown in process
+        (["analyse", "--json", "--m1", "-1"], "m1 = -1.0 is out of range", True),
+        (["analyse", "--json", "--k2", "nan"], "k2 = nan is out of range", False),
+        (["analyse", "--json", "--cs", "soft"], "invalid float value", False),
+        (["analyse", "--bogus"], "unrecognized arguments", False),
+        (["nonsense"], "invalid choice", True),
     ],
 )
-def test_bad_flags_are_one_line_and_exit_2(args, message):
-    code, out, err = run(*args)
+def test_bad_flags_are_one_line_and_exit_2(args, message, process, capsys):
+    code, out, err = run(*args) if process else error_of(args, capsys)
     assert code == 2
     assert out == ""
     assert len(err.strip().splitlines()) == 1 and message in err
@@ -62,14 +64,52 @@ def test_default_is_the_report():
     assert "zk/zr: (3.2e+08 s + 1.8e+09)" in out
 
 
-def test_version_and_help():
+def test_version_and_help(capsys):
     code, out, _ = run("--version")
     assert code == 0 and out.startswith("qcar_sym ")
     code, out, _ = run("--help")
     assert code == 0 and "analyse" in out and "report" in out
-    for cmd in ("report", "analyse"):
-        code, out, _ = run(cmd, "--help")
-        assert code == 0 and "example: python -m qcar_sym" in out
+    for cmd in ("report", "analyse"):  # the same parser in process (exit 0 via argparse)
+        code, out, _ = error_of([cmd, "--help"], capsys)
+        assert code == 0 and "example: python -m qcar_sym" in " ".join(out.split())
+
+
+HEAVY = ("numba", "dask", "distributed", "pymoo", "matplotlib", "control", "nbconvert", "skfuzzy")
+
+
+def test_commands_import_only_what_they_use():
+    # a fresh interpreter: which packages each command has loaded once it finished
+    probe = """
+import json, sys
+from qcar_sym.cli import build_parser, main
+commands, heavy = json.loads(sys.argv[1])
+build_parser()
+seen = {"parser": sorted(m for m in sys.modules if m.split(".")[0] in ("sympy", "scipy"))}
+for argv in commands:
+    assert main(argv) == 0, argv
+    seen[" ".join(argv)] = sorted({m.split(".")[0] for m in sys.modules} & set(heavy))
+print(json.dumps(seen))
+"""
+    commands = [
+        ["models"],
+        ["analyse", "--json"],
+        ["report"],
+        ["simulate", "--road", "bump", "--duration", "1", "--json"],
+        ["optimise", "--method", "sqp", "--json"],
+    ]
+    arg = json.dumps([commands, HEAVY])
+    p = subprocess.run([sys.executable, "-c", probe, arg], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    seen = json.loads(p.stdout.strip().splitlines()[-1])
+    assert seen.pop("parser") == [], "building the parser imports SymPy or SciPy"
+    assert seen == {k: [] for k in seen}, seen
+
+
+def test_check_model_choices_without_sympy_are_the_check_modules():
+    from qcar_sym.check import model_names
+    from qcar_sym.cli.check import _model_names
+
+    assert _model_names() == model_names()
 
 
 def test_analyse_json_analysis_keys_for_any_car(capsys):
@@ -104,7 +144,7 @@ def test_undamped_car_is_not_asymptotically_stable(capsys):
     assert [p["im"] for p in out["poles"] if p["im"] > 0] == out["natural_frequencies_rad_s"]
 
 
-def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():
+def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example(capsys):
     from qcar_sym.cli import _command_modules
 
     code, out, _ = run("--help")
@@ -115,8 +155,8 @@ def test_help_lists_every_subcommand_on_one_line_and_each_has_an_example():
         names.append(name)
         line = next(ln for ln in out.splitlines() if ln.strip().startswith(name + " "))
         assert len(line.split(name, 1)[1].strip()) > 10, f"{name} has no one-line help"
-        c2, sub_help, _ = run(name, "--help")
-        assert c2 == 0 and f"example: python -m qcar_sym {name}" in sub_help
+        c2, sub_help, _ = error_of([name, "--help"], capsys)  # in process: the same parser
+        assert c2 == 0 and f"example: python -m qcar_sym {name}" in " ".join(sub_help.split())
     assert {"reproduce", "report", "analyse", "optimise", "simulate", "book"} <= set(names)
 
 

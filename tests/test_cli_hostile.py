@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -294,6 +295,25 @@ def test_row10_ctrl_c_is_one_line_exit_130(target, argv, monkeypatch, capsys, tm
     assert list(tmp_path.iterdir()) == []
 
 
+def _wait_until_running(p, lib="scipy/linalg", limit=60.0):
+    """Return once the command is past start-up, inside its work (it has loaded SciPy's
+    linear algebra, which building the parser does not), plus a moment; without /proc the
+    old fixed 4 s wait."""
+    maps = Path(f"/proc/{p.pid}/maps")
+    if not maps.exists():
+        time.sleep(4.0)
+        return
+    end = time.monotonic() + limit
+    while time.monotonic() < end and p.poll() is None:
+        try:
+            if lib in maps.read_text():
+                break
+        except OSError:
+            pass
+        time.sleep(0.05)
+    time.sleep(0.3)
+
+
 def test_row10_real_sigint_in_a_subprocess(tmp_path):
     env = {**os.environ, "PYTHONHASHSEED": "0"}
     p = subprocess.Popen(
@@ -304,7 +324,7 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
         env=env,
         cwd=tmp_path,
     )
-    time.sleep(4.0)
+    _wait_until_running(p)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
     assert p.returncode == 130, err

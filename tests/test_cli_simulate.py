@@ -31,18 +31,26 @@ def test_simulate_json_contract(road, capsys, tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("args", "message"),
+    ("args", "message", "process"),
     [
-        (["--road", "gravel", "--controller", "fuzzy"], "road 'gravel' is unknown"),
-        (["--road", "bump", "--controller", "pid"], "controller 'pid' is unknown"),
-        (["--road", "iso8608:Z"], "road class"),
-        (["--road", "bump", "--speed", "-3"], "must be > 0"),
+        # a real process for an error found by the command and one found by the parser; the
+        # other two are the same paths, in process
+        (["--road", "gravel", "--controller", "fuzzy"], "road 'gravel' is unknown", True),
+        (["--road", "bump", "--controller", "pid"], "controller 'pid' is unknown", False),
+        (["--road", "iso8608:Z"], "road class", False),
+        (["--road", "bump", "--speed", "-3"], "must be > 0", True),
     ],
 )
-def test_bad_input_one_line_exit_2(args, message):
-    p = subprocess.run([sys.executable, "-m", "qcar_sym", "simulate", *args], capture_output=True, text=True)
-    assert p.returncode == 2 and p.stdout == ""
-    assert len(p.stderr.strip().splitlines()) == 1 and message in p.stderr
+def test_bad_input_one_line_exit_2(args, message, process, capsys):
+    if process:
+        p = subprocess.run(
+            [sys.executable, "-m", "qcar_sym", "simulate", *args], capture_output=True, text=True
+        )
+        code, out, err = p.returncode, p.stdout, p.stderr
+    else:
+        code, out, err = error_of(["simulate", *args], capsys)
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and message in err
 
 
 def test_help_ends_with_example(capsys):

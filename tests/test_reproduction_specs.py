@@ -33,13 +33,13 @@ SRC = Path(__file__).resolve().parent.parent / "qcar_sym" / "reproduction"
 
 @pytest.fixture(scope="module")
 def evaluated():
+    """(spec, computed context, its row), each judged once for the tests below."""
     specs = all_specs()
-    return [(s, s.compute()) for s in specs]
+    return [(s, ctx, s.judge(ctx)) for s in specs for ctx in (s.compute(),)]
 
 
 def test_every_verdict_flips_when_the_value_crosses_its_tolerance(evaluated):
-    for spec, ctx in evaluated:
-        before = spec.judge(ctx)
+    for spec, ctx, before in evaluated:
         flipped = spec.rule.flip(ctx["value"])
         after = spec.judge({**ctx, "value": flipped})
         assert before["status"] != after["status"], spec.id
@@ -47,10 +47,9 @@ def test_every_verdict_flips_when_the_value_crosses_its_tolerance(evaluated):
 
 
 def test_rows_schema_and_kinds(evaluated):
-    ids = [s.id for s, _ in evaluated]
+    ids = [s.id for s, _, _ in evaluated]
     assert len(ids) == len(set(ids))
-    for spec, ctx in evaluated:
-        r = spec.judge(ctx)
+    for spec, _, r in evaluated:
         assert tuple(r) == FIELDS and r["status"] in STATUSES
         if r["status"] == "paper-error":
             assert r["kind"] in KINDS, spec.id

@@ -73,9 +73,15 @@ def run(args) -> int:
     return 0 if result["equal"] else 1
 
 
-def register(sub) -> None:
-    from ..check import model_names
+def _model_names() -> tuple[str, ...]:
+    """:func:`qcar_sym.check.model_names` without importing SymPy (every command builds this
+    parser; ``tests/test_cli.py`` checks that the two agree)."""
+    from ..models import get, names
 
+    return tuple(dict.fromkeys(["quarter", *(n for n in names() if get(n).symbolic)]))
+
+
+def register(sub) -> None:
     p = sub.add_parser(
         "check",
         help="check a formula of your own against the model's derivation",
@@ -92,7 +98,7 @@ def register(sub) -> None:
     p.add_argument(
         "--against", metavar="QUANTITY", help="quantity key from --list, e.g. zk/zr, eom.zk, M[1,1]"
     )
-    p.add_argument("--model", default="quarter", choices=model_names(), help="model (default: quarter)")
+    p.add_argument("--model", default="quarter", choices=_model_names(), help="model (default: quarter)")
     p.add_argument("--list", action="store_true", help="list the quantities of the model")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
