@@ -42,10 +42,10 @@ def _road(args) -> dict:
 
 def _run_model(args) -> int:
     """Any model (``--model``, ``--param``, ``--ct``): the generic analysis."""
+    road_info = _road(args)  # the flags first, then the model
+    vehicle = vehicle_from_args(args)
     from ..model_summary import analyse_model
 
-    vehicle = vehicle_from_args(args)
-    road_info = _road(args)
     out = analyse_model(vehicle, road_info["q_m2_s"], args.speed, args.tracks)
     if out["rms"] is None and (args.road is not None or args.road_coefficient is not None):
         raise InputError("the car has no stationary RMS (zero damping): an RMS needs damping > 0")
@@ -82,13 +82,13 @@ def _run_model(args) -> int:
 
 
 def run(args) -> int:
+    if uses_model_path(args):
+        return _run_model(args)
+    road_info = _road(args)  # validates --road, --road-coefficient and --speed in both modes
+    car = car_from_args(args)
     from ..rms import rms_json
     from ..summary import analyse
 
-    if uses_model_path(args):
-        return _run_model(args)
-    car = car_from_args(args)
-    road_info = _road(args)  # validates --road, --road-coefficient and --speed in both modes
     asked = args.road is not None or args.road_coefficient is not None
     if car.cs > 0:
         with model_range(car, "the RMS is"):

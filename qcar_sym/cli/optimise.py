@@ -31,7 +31,6 @@ GENERATIONS_RANGE = (1, 1000)
 def run(args) -> int:
     import math
 
-    from ..optimise import Problem, ga, sqp
     from ..rms import intensity
 
     q = intensity(args.speed, road_coefficient=args.road_coefficient)  # pi R V
@@ -42,10 +41,12 @@ def run(args) -> int:
         )
     if uses_model_path(args) or args.vary or args.limit or args.params is not None or args.objective_output:
         return run_optimise(args, q)
+    if args.method == "sqp" and args.seed is not None:  # before the problem is built
+        raise InputError("--seed applies to --method ga only (SQP is deterministic)")
+    from ..optimise import Problem, ga, sqp
+
     problem = Problem(objective=args.objective, constraints=args.constraints, q=q)
     if args.method == "sqp":
-        if args.seed is not None:
-            raise InputError("--seed applies to --method ga only (SQP is deterministic)")
         res = sqp(problem)
     else:
         res = ga(
