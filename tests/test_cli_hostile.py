@@ -314,10 +314,15 @@ def _wait_until_running(p, lib="scipy/linalg", limit=60.0):
     time.sleep(0.3)
 
 
+SIGINT_ARGS = ["simulate", "--road", "iso8608:C", "--duration", "900", "--controller", "fuzzy", "--json"]
+
+
 def test_row10_real_sigint_in_a_subprocess(tmp_path):
     env = {**os.environ, "PYTHONHASHSEED": "0"}
     p = subprocess.Popen(
-        [sys.executable, "-m", "qcar_sym", "simulate", "--road", "iso8608:C", "--duration", "900", "--json"],
+        # the fuzzy loop steps in Python: 900 s of road take far longer than the wait below
+        # (the passive car's exact ZOH stepping can finish first with a warm kernel cache)
+        [sys.executable, "-m", "qcar_sym", *SIGINT_ARGS],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -325,6 +330,7 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
         cwd=tmp_path,
     )
     _wait_until_running(p)
+    assert p.poll() is None, "the command ended before it could be interrupted"
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
     assert p.returncode == 130, err

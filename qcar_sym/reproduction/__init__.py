@@ -20,6 +20,7 @@ import math
 import pkgutil
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cache
 from typing import Any
 
 import sympy as sp
@@ -306,5 +307,16 @@ def all_specs() -> list[Spec]:
 
 
 def all_rows() -> list[dict]:
-    """Rows of every topic module (computed now), ordered by each module's ``ORDER``."""
+    """Rows of every topic module, ordered by each module's ``ORDER`` (fresh copies).
+
+    The rows are computed once per process (the table is a pure function of the
+    source); every call returns its own copy.
+    """
+    import copy
+
+    return copy.deepcopy(_rows_once())
+
+
+@cache
+def _rows_once() -> list[dict]:
     return [s.row() for s in all_specs()]
