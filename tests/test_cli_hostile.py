@@ -328,6 +328,9 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
         text=True,
         env=env,
         cwd=tmp_path,
+        # a shell's background job inherits SIGINT ignored, and Python then installs no
+        # KeyboardInterrupt handler: give the child the default disposition, as a terminal would
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     _wait_until_running(p)
     assert p.poll() is None, "the command ended before it could be interrupted"
