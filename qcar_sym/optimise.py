@@ -89,6 +89,30 @@ class Problem:
         dc = cj[..., [2, 1], :] / lim[:, None]
         return fv[..., 0], c, fj[..., 0, :], dc
 
+    def value_kernels(self):
+        """``(objective, constraints)``: functions of p (..., 5) giving the objective (...,)
+        and the constraints (..., 2) of :meth:`evaluate` without gradients.
+
+        They evaluate the values-only kernels (:func:`qcar_sym.kernels.rms.rms`), each only
+        the outputs it needs (SLSQP's finite differences call them separately).
+        """
+        from .kernels.rms import rms
+
+        f_obj = rms(self.objective, ("body_acc",))
+        f_con = rms(self.constraints, ("tyre_load_ratio", "suspension_travel"))
+        lim = np.array([self.a, self.b])
+        q, g = self.q, self.g
+
+        def objective(p):
+            p = np.asarray(p, dtype=float)
+            return f_obj(*np.moveaxis(p, -1, 0), q, g)[..., 0]
+
+        def constraints(p):
+            p = np.asarray(p, dtype=float)
+            return f_con(*np.moveaxis(p, -1, 0), q, g) / lim - 1.0
+
+        return objective, constraints
+
     def rms(self, p) -> dict[str, float]:
         """Exact RMS of all three outputs at one design (for reporting)."""
         from .rms import rms_batch
@@ -211,7 +235,8 @@ def sqp(
 
     ``x0`` in SI, default the middle of the bounds (SLSQP clips a start outside them);
     ``scaled``: variables mapped to [0, 1] (``False``: raw SI variables, which stalls);
-    ``gradient``: ``"exact"`` (lambdified SymPy) or ``"fd"`` (SLSQP's finite differences).
+    ``gradient``: ``"exact"`` (lambdified SymPy) or ``"fd"`` (SLSQP's finite differences,
+    on the values-only kernels of :meth:`Problem.value_kernels`).
     """
     from scipy.optimize import minimize
 
@@ -228,16 +253,30 @@ def sqp(
     # depend on R V until a constraint binds (at q -> 0 the raw objective is ~ 0).
     norm = float(np.sqrt(intensity() / problem.q))
 
+    if gradient == "exact":
+
+        def value(z):
+            return float(problem.evaluate(to_p(z))[0])
+
+        def cfun(z):
+            return -problem.evaluate(to_p(z))[1]
+
+    else:  # finite differences need values only: the values-only kernels, no gradients
+        f_obj, f_con = problem.value_kernels()
+
+        def value(z):
+            return float(f_obj(to_p(z)))
+
+        def cfun(z):
+            return -f_con(to_p(z))
+
     def fun(z):
         counts["f"] += 1
-        return float(problem.evaluate(to_p(z))[0]) * norm
+        return value(z) * norm
 
     def jac(z):
         counts["g"] += 1
         return problem.evaluate(to_p(z))[2] * span * norm
-
-    def cfun(z):
-        return -problem.evaluate(to_p(z))[1]
 
     def cjac(z):
         return -problem.evaluate(to_p(z))[3] * span
@@ -255,7 +294,7 @@ def sqp(
         jac=jac if gradient == "exact" else None,
         bounds=list(zip((lo - shift) / span, (hi - shift) / span, strict=True)),
         constraints=[cons],
-        callback=lambda zk: history.append(float(problem.evaluate(to_p(zk))[0])),
+        callback=lambda zk: history.append(value(zk)),
         options={"maxiter": maxiter, "ftol": ftol},
     )
     seconds = time.perf_counter() - t0

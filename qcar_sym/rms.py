@@ -15,10 +15,11 @@ import math
 import numpy as np
 
 from . import linear, road
-from .errors import InputError
+from .errors import InputError, UnknownName
 from .names import RMS_OUTPUTS
 from .params import QuarterCar, check_arrays
 from .symbols import GRAVITY as _G
+from .symbols import PARAMETERS
 
 __all__ = [
     "GRAVITY",
@@ -69,27 +70,158 @@ def _check_q(q) -> np.ndarray:
     return a
 
 
-def rms_batch(m1, m2, cs, k1, k2, q, variant: str = "exact", g: float = GRAVITY) -> np.ndarray:
-    """RMS (..., 3) of many designs in one call (order :data:`RMS_OUTPUTS`; eq. 29-31).
+#: Designs per block of :func:`rms_batch`: a block's inputs and the kernel's temporaries
+#: stay in cache, and the extra memory of a call is its result plus a few blocks.
+_BLOCK = 8192
 
-    Parameters broadcast together (SI); ``cs`` must be > 0 (without damping the
-    response to white road velocity has no stationary variance).
+
+def _output_names(outputs) -> tuple[str, ...]:
+    """``outputs`` as a tuple of distinct names of :data:`RMS_OUTPUTS` (default all three)."""
+    if outputs is None:
+        return RMS_OUTPUTS
+    names = (outputs,) if isinstance(outputs, str) else tuple(outputs)
+    valid = ", ".join(RMS_OUTPUTS)
+    if not names:
+        raise InputError(f"outputs is empty: outputs must name one or more of {valid}")
+    for n in names:
+        if n not in RMS_OUTPUTS:
+            raise UnknownName(f"outputs: unknown RMS output {n!r}; allowed: {valid}")
+    if len(set(names)) != len(names):
+        raise InputError(f"outputs {list(names)} repeats a name: give each of {valid} at most once")
+    return names
+
+
+def _raise_first_error(arrays, q) -> None:
+    """Raise the error of the first bad input, in the order and words of the checks
+    (:func:`~qcar_sym.params.check_arrays`, then damping, then q).  Only called once a
+    block has failed the fast check, so its temporaries do not matter."""
+    check_arrays(**dict(zip(PARAMETERS, arrays, strict=True)))
+    if np.any(arrays[2] <= 0):
+        raise InputError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
+    _check_q(q)
+    raise AssertionError("a block failed the range check but no input is out of range")  # pragma: no cover
+
+
+def _in_range(a: np.ndarray) -> bool:
+    """All of ``a`` finite and > 0, by two reductions (no temporaries; NaN fails ``min > 0``)."""
+    return a.size == 0 or bool(a.min() > 0.0 and a.max() < math.inf)
+
+
+def rms_batch(
+    m1, m2, cs, k1, k2, q, variant: str = "exact", g: float = GRAVITY, *, outputs=None
+) -> np.ndarray:
+    """RMS responses of many designs in one call (eq. 29-31 or the exact Lyapunov values).
+
+    Parameters
+    ----------
+    m1, m2, cs, k1, k2 : float or array_like
+        The parameters (SI), broadcast together with ``q``; ``cs`` must be > 0 (without
+        damping the response to white road velocity has no stationary variance), the
+        others > 0, all finite.
+    q : float or array_like
+        White road-velocity intensity pi R V [m^2/s], > 0.
+    variant : {"exact", "paper"}
+        The exact (Lyapunov) values or eq. 29-31 as printed.
+    g : float
+        Gravity [m/s^2] of the static weight in the tyre-load ratio.
+    outputs : sequence of str or str, optional
+        Names from :data:`RMS_OUTPUTS` (default all three, in that order); only those are
+        computed.  A single name gives shape ``(..., 1)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``broadcast_shape + (len(outputs),)``, columns in the order of ``outputs``.
+
+    Raises
+    ------
+    InputError
+        An unknown or repeated output name, an unknown variant, or an input out of range
+        (the message names the first offending field and its allowed range).
+
+    Notes
+    -----
+    Each input is validated once, block by block (:data:`_BLOCK` designs) together with
+    the evaluation, by two reductions per block (no copies, no temporaries); float64
+    arrays are used as given, not copied.  The extra memory of a call is its result plus
+    a few blocks.
+
+    Examples
+    --------
+    >>> from qcar_sym.rms import intensity, rms_batch
+    >>> v = rms_batch([200.0, 250.0], 33.0, 1600.0, 9000.0, 2e5, intensity(), outputs=["body_acc"])
+    >>> v.shape, [round(float(x), 4) for x in v[:, 0]]
+    ((2, 1), [1.8406, 1.4781])
     """
     from .kernels.rms import rms as kernel
 
-    arrays = check_arrays(m1=m1, m2=m2, cs=cs, k1=k1, k2=k2)
-    if np.any(arrays[2] <= 0):
-        raise InputError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
-    return kernel(variant)(*arrays, _check_q(q), g)
+    names = _output_names(outputs)
+    f = kernel(variant, names)
+    arrays = [np.asarray(a, dtype=float) for a in (m1, m2, cs, k1, k2)]
+    qa = np.asarray(q, dtype=float)
+    inputs = [*arrays, qa]
+    shape = np.broadcast_shapes(*(a.shape for a in inputs))
+    scalars = [a.ndim == 0 for a in inputs]
+    if not all(_in_range(a) for a, s in zip(inputs, scalars, strict=True) if s):
+        _raise_first_error(arrays, qa)
+    if not shape:
+        return f(*inputs, g)
+    views = [a if s else np.broadcast_to(a, shape) for a, s in zip(inputs, scalars, strict=True)]
+    out = np.empty((len(names), *shape))
+    if out.size == 0:  # nothing to evaluate, but every given value is still checked
+        if not all(_in_range(a) for a in inputs):
+            _raise_first_error(arrays, qa)
+        return np.moveaxis(out, 0, -1)
+    rows = max(1, _BLOCK // max(1, math.prod(shape[1:])))
+    for i in range(0, shape[0], rows):
+        block = [v if s else v[i : i + rows] for v, s in zip(views, scalars, strict=True)]
+        if not all(_in_range(b) for b, s in zip(block, scalars, strict=True) if not s):
+            _raise_first_error(arrays, qa)
+        res = f(*block, g)
+        out[:, i : i + rows] = np.moveaxis(res, -1, 0)
+    return np.moveaxis(out, 0, -1)
 
 
 def rms(
-    car: QuarterCar, q: float | None = None, variant: str = "exact", g: float = GRAVITY
+    car: QuarterCar,
+    q: float | None = None,
+    variant: str = "exact",
+    g: float = GRAVITY,
+    *,
+    outputs=None,
 ) -> dict[str, float]:
-    """``{output: RMS}`` of one car at intensity q [m^2/s] (default: the paper's R, V = 40 m/s)."""
+    """``{output: RMS}`` of one car at intensity q [m^2/s].
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The design.
+    q : float, optional
+        White road-velocity intensity pi R V [m^2/s], > 0 (default: the paper's R,
+        V = 40 m/s).
+    variant : {"exact", "paper"}
+        The exact values or eq. 29-31 as printed.
+    g : float
+        Gravity [m/s^2].
+    outputs : sequence of str or str, optional
+        Names from :data:`RMS_OUTPUTS` (default all three); only those are computed.
+
+    Returns
+    -------
+    dict
+        ``{name: value}`` in the order of ``outputs``.
+
+    Examples
+    --------
+    >>> from qcar_sym import QuarterCar
+    >>> from qcar_sym.rms import rms
+    >>> {k: round(v, 5) for k, v in rms(QuarterCar.paper(), outputs="suspension_travel").items()}
+    {'suspension_travel': 0.00771}
+    """
     q = intensity() if q is None else q
-    vals = rms_batch(*car.as_tuple(), q, variant=variant, g=g)
-    return {n: float(v) for n, v in zip(RMS_OUTPUTS, vals, strict=True)}
+    names = _output_names(outputs)
+    vals = rms_batch(*car.as_tuple(), q, variant=variant, g=g, outputs=names)
+    return {n: float(v) for n, v in zip(names, vals, strict=True)}
 
 
 def rms_json(car: QuarterCar, q: float, g: float = GRAVITY) -> dict[str, dict[str, float]]:

@@ -1,0 +1,135 @@
+"""The public RMS API's ``outputs=`` argument: one output asked, one computed, validated once."""
+
+import math
+import tracemalloc
+
+import numpy as np
+import pytest
+from conftest import cars, random_designs
+from hypothesis import given, settings
+
+from qcar_sym import QuarterCar
+from qcar_sym import rms as R
+from qcar_sym.errors import InputError
+
+Q = math.pi * 6.5e-6 * 40.0
+G = R.GRAVITY
+
+
+def by_hand(name, m1, m2, cs, k1, k2, q, g=G):
+    """The exact white-velocity RMS typed here from the closed forms (Gobbi & Mastinu 2001)."""
+    M = m1 + m2
+    if name == "body_acc":
+        return np.sqrt(q * (cs * cs * k2 + k1 * k1 * M) / (2 * cs * m1 * m1))
+    if name == "suspension_travel":
+        return np.sqrt(q * M / (2 * cs))
+    tyre = cs * cs * k2 * M * M + k1 * k1 * M**3 - 2 * k1 * k2 * m1 * m2 * M + k2 * k2 * m1 * m1 * m2
+    return np.sqrt(q * tyre / (2 * cs * m1 * m1)) / (M * g)
+
+
+@pytest.mark.parametrize("name", R.RMS_OUTPUTS)
+def test_one_output_equals_the_closed_form_typed_by_hand(name):
+    P = random_designs(np.random.default_rng(5), 30_001)  # several blocks and a partial one
+    got = R.rms_batch(*P, Q, outputs=[name])
+    assert got.shape == (30_001, 1)
+    np.testing.assert_allclose(got[:, 0], by_hand(name, *P, Q), rtol=1e-12)
+
+
+@settings(max_examples=10)
+@given(cars())
+def test_one_output_equals_quadrature(car):
+    for name in R.RMS_OUTPUTS:
+        got = R.rms(car, Q, outputs=name)
+        assert list(got) == [name]
+        assert got[name] == pytest.approx(R.rms_by_quadrature(car, Q)[name], rel=1e-6)
+
+
+@pytest.mark.parametrize("variant", ["exact", "paper"])
+def test_subsets_equal_the_columns_of_the_three_output_call(variant):
+    P = random_designs(np.random.default_rng(6), 20_000)
+    full = R.rms_batch(*P, Q, variant)
+    for cols in (["body_acc"], ["suspension_travel"], ["tyre_load_ratio"], ["tyre_load_ratio", "body_acc"]):
+        part = R.rms_batch(*P, Q, variant, outputs=cols)
+        idx = [R.RMS_OUTPUTS.index(c) for c in cols]
+        # separate kernels (each output's own cse): equal up to the last bits
+        np.testing.assert_allclose(part, full[:, idx], rtol=1e-14, atol=0)
+    assert np.array_equal(R.rms_batch(*P, Q, variant, outputs=R.RMS_OUTPUTS), full)
+
+
+def test_broadcast_shapes_and_scalars():
+    cs = np.linspace(1000.0, 2000.0, 5)
+    q = np.array([[1e-4], [1e-3], [5e-3]])
+    out = R.rms_batch(200.0, 33.0, cs, 9000.0, 2e5, q, outputs=["body_acc", "suspension_travel"])
+    assert out.shape == (3, 5, 2)
+    for i in range(3):
+        for j in range(5):
+            car = QuarterCar(200.0, 33.0, float(cs[j]), 9000.0, 2e5)
+            assert out[i, j, 1] == pytest.approx(
+                by_hand("suspension_travel", *car.as_tuple(), q[i, 0]), rel=1e-13
+            )
+    scalar = R.rms_batch(200.0, 33.0, 1600.0, 9000.0, 2e5, Q, outputs=["tyre_load_ratio"])
+    assert scalar.shape == (1,)
+    assert float(scalar[0]) == pytest.approx(R.rms(QuarterCar.paper(), Q)["tyre_load_ratio"], rel=1e-14)
+    # rows wider than a block, and an empty batch
+    wide = R.rms_batch(np.full((3, 20_000), 200.0), 33.0, 1600.0, 9000.0, 2e5, Q, outputs="body_acc")
+    assert wide.shape == (3, 20_000, 1) and np.all(wide == wide[0, 0, 0])
+    assert R.rms_batch([], 33.0, 1600.0, 9000.0, 2e5, Q, outputs="body_acc").shape == (0, 1)
+
+
+@pytest.mark.parametrize("outputs", [["body_acc", "wheel_hop"], "Body_Acc", ["body acc"]])
+def test_unknown_output_names_list_the_valid_ones(outputs):
+    with pytest.raises(
+        InputError,
+        match=r"outputs: unknown RMS output .*allowed: body_acc, suspension_travel, tyre_load_ratio",
+    ):
+        R.rms_batch(200.0, 33.0, 1600.0, 9000.0, 2e5, Q, outputs=outputs)
+    with pytest.raises(KeyError):  # UnknownName is also a KeyError
+        R.rms(QuarterCar.paper(), Q, outputs=outputs)
+
+
+@pytest.mark.parametrize(
+    ("outputs", "message"),
+    [
+        ([], "outputs is empty: outputs must name one or more of body_acc"),
+        (["body_acc"] * 2, "repeats a name"),
+    ],
+)
+def test_empty_or_repeated_outputs(outputs, message):
+    with pytest.raises(InputError, match=message):
+        R.rms_batch(200.0, 33.0, 1600.0, 9000.0, 2e5, Q, outputs=outputs)
+
+
+def test_errors_name_the_first_field_wherever_the_bad_value_is():
+    P = [p.copy() for p in random_designs(np.random.default_rng(7), 40_000)]
+    P[4][3] = -1.0  # k2, first block
+    P[0][35_000] = np.inf  # m1, a late block: reported first (field order, as check_arrays)
+    with pytest.raises(InputError, match=r"^m1 = inf is out of range: m1 must be > 0 kg, finite$"):
+        R.rms_batch(*P, Q, outputs=["body_acc"])
+    P[0][35_000] = 200.0
+    with pytest.raises(InputError, match=r"^k2 = -1.0 is out of range: k2 must be > 0 N/m, finite$"):
+        R.rms_batch(*P, Q, outputs=["suspension_travel"])  # k2 is checked though not needed
+    P[4][3] = 2e5
+    P[2][39_999] = 0.0
+    with pytest.raises(InputError, match="cs = 0 is out of range: an RMS needs damping"):
+        R.rms_batch(*P, Q)
+    P[2][39_999] = np.nan
+    with pytest.raises(InputError, match="cs = nan is out of range: cs must be >= 0 N s/m"):
+        R.rms_batch(*P, Q)
+    P[2][39_999] = 1600.0
+    with pytest.raises(InputError, match="q = pi R V must be > 0"):
+        R.rms_batch(*P, np.r_[np.full(39_999, Q), -Q], outputs="body_acc")
+    with pytest.raises(InputError, match="m2 = nan is out of range"):
+        R.rms_batch([], np.nan, 1600.0, 9000.0, 2e5, Q)
+
+
+def test_no_copy_of_float64_inputs():
+    # deterministic allocation count, not a timing: result + a few blocks, no input copies
+    P = random_designs(np.random.default_rng(8), 200_000)
+    inputs = sum(p.nbytes for p in P)
+    R.rms_batch(*(p[:10] for p in P), Q, outputs=["body_acc"])  # kernel loaded outside
+    tracemalloc.start()
+    out = R.rms_batch(*P, Q, outputs=["body_acc"])
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    assert out.nbytes == inputs // 5
+    assert peak < out.nbytes + 0.1 * inputs, peak / inputs  # blocks: fixed size, < 1 MB
