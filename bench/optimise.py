@@ -3,13 +3,22 @@
 Run: ``python bench/optimise.py [--n 1000000] [--repeat 7] [--seed 1]``.  Same problem
 for SQP with exact gradients, SQP with SLSQP's finite differences, pymoo's GA and
 ``scipy.optimize.differential_evolution``: evaluations, wall time, optimum and distance
-(scaled variables) to the best known optimum (the exact vertex, see notebook 07).  Last
-lines: ``sqp_exact_grad_speedup: <x>x`` (time of SQP-fd over SQP-exact) and
-``rms_kernel_vs_handwritten_numpy: <x>x`` (ratios > 1: the kernel is faster).
+(scaled variables) to the best known optimum (the exact vertex, see notebook 07).  The
+finite-difference side evaluates the values-only kernels (no gradients computed).
+
+Then on 10^6 random designs: the three-output RMS kernel vs the same formulas typed by
+hand, and the public API asked for one output (``rms_batch(..., outputs=["body_acc"])``,
+validation included) vs that output typed by hand in NumPy, with the peak extra memory of
+one API call (``tracemalloc``, which sees NumPy's allocations; the result array included)
+over the bytes of its input arrays.  Agreement is asserted at the measured error.  Last
+lines: ``sqp_exact_grad_speedup: <x>x`` (time of SQP-fd over SQP-exact),
+``rms_kernel_vs_handwritten_numpy: <x>x``, ``rms_api_one_output_vs_handwritten_numpy: <x>x``
+(ratios > 1: ours is faster) and ``rms_api_peak_extra_memory_vs_inputs: <x>x``.
 """
 
 import argparse
 import time
+import tracemalloc
 
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
@@ -17,7 +26,7 @@ from timing import best_times
 
 from qcar_sym import optimise as O
 from qcar_sym.kernels.rms import rms as rms_kernel
-from qcar_sym.rms import GRAVITY, intensity
+from qcar_sym.rms import GRAVITY, intensity, rms_batch
 
 
 def handwritten(m1, m2, cs, k1, k2, q, g):
@@ -29,6 +38,21 @@ def handwritten(m1, m2, cs, k1, k2, q, g):
     tyre = cs * cs * k2 * M * M + k1 * k1 * M**3 - 2 * k1 * k2 * m1 * m2 * M + k2 * k2 * m1 * m1 * m2
     out[2] = np.sqrt(q * tyre / (2 * cs * m1 * m1)) / (M * g)
     return out.T
+
+
+def handwritten_body_acc(m1, m2, cs, k1, k2, q):
+    """RMS body acceleration alone, as a NumPy user types it (no validation)."""
+    return np.sqrt(q * (cs * cs * k2 + k1 * k1 * (m1 + m2)) / (2 * cs * m1 * m1))
+
+
+def peak_bytes(f):
+    """Peak memory traced while ``f()`` runs [bytes] (its result included)."""
+    tracemalloc.start()
+    try:
+        f()
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
 
 
 def main():
@@ -88,8 +112,31 @@ def main():
     np.testing.assert_allclose(k(*P, q, GRAVITY), handwritten(*P, q, GRAVITY), rtol=1e-12)
     tk, th = best_times([lambda: k(*P, q, GRAVITY), lambda: handwritten(*P, q, GRAVITY)], a.repeat)
     print(f"rms kernel on {a.n} designs: {tk * 1e3:.1f} ms; hand-written NumPy: {th * 1e3:.1f} ms")
+
+    def api():
+        return rms_batch(*P, q, outputs=["body_acc"])
+
+    def hand():
+        return handwritten_body_acc(*P, q)
+
+    ours, ref = api()[:, 0], hand()
+    err = float(np.max(np.abs(ours / ref - 1)))
+    assert err <= 4e-16 * 8, err  # a few ulps: the same formula, operations in another order
+    ta, th1 = best_times([api, hand], a.repeat)
+    inputs = sum(x.nbytes for x in P)
+    peak_api, peak_hand = peak_bytes(api), peak_bytes(hand)
+    print(
+        f"rms_batch(outputs=['body_acc']) on {a.n} designs, validation included: {ta * 1e3:.1f} ms; "
+        f"hand-written NumPy: {th1 * 1e3:.1f} ms; max relative difference {err:.1e}"
+    )
+    print(
+        f"peak extra memory (result included) over {inputs / 1e6:.0f} MB of inputs: "
+        f"rms_batch {peak_api / 1e6:.1f} MB, hand-written {peak_hand / 1e6:.1f} MB"
+    )
     print(f"sqp_exact_grad_speedup: {t_fd / t_exact:.2f}x")
     print(f"rms_kernel_vs_handwritten_numpy: {th / tk:.2f}x")
+    print(f"rms_api_one_output_vs_handwritten_numpy: {th1 / ta:.2f}x")
+    print(f"rms_api_peak_extra_memory_vs_inputs: {peak_api / inputs:.2f}x")
 
 
 if __name__ == "__main__":

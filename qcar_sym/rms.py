@@ -72,7 +72,9 @@ def _check_q(q) -> np.ndarray:
 
 #: Designs per block of :func:`rms_batch`: a block's inputs and the kernel's temporaries
 #: stay in cache, and the extra memory of a call is its result plus a few blocks.
-_BLOCK = 8192
+_BLOCK = 65536
+_MIN, _MAX = np.minimum.reduce, np.maximum.reduce
+_MAX_BITS = np.float64(np.finfo(np.float64).max).view(np.uint64)  # 0x7FEFFFFFFFFFFFFF
 
 
 def _output_names(outputs) -> tuple[str, ...]:
@@ -103,8 +105,14 @@ def _raise_first_error(arrays, q) -> None:
 
 
 def _in_range(a: np.ndarray) -> bool:
-    """All of ``a`` finite and > 0, by two reductions (no temporaries; NaN fails ``min > 0``)."""
-    return a.size == 0 or bool(a.min() > 0.0 and a.max() < math.inf)
+    """All of ``a`` finite and > 0, by two reductions (no copies, no temporaries).
+
+    ``min > 0`` fails on NaN (``min`` propagates it), zeros and negatives; the largest
+    bit pattern (the float64 bits read as uint64, a view) is at most that of the largest
+    finite float unless some value is +-inf, NaN or has its sign bit set.  An integer
+    ``max`` is faster than a float one, which handles NaN.
+    """
+    return a.size == 0 or bool(_MIN(a, axis=None) > 0.0 and _MAX(a.view(np.uint64), axis=None) <= _MAX_BITS)
 
 
 def rms_batch(
@@ -166,19 +174,25 @@ def rms_batch(
         _raise_first_error(arrays, qa)
     if not shape:
         return f(*inputs, g)
-    views = [a if s else np.broadcast_to(a, shape) for a, s in zip(inputs, scalars, strict=True)]
+    views = [
+        a if s or a.shape == shape else np.broadcast_to(a, shape)
+        for a, s in zip(inputs, scalars, strict=True)
+    ]
+    arrays_only = [i for i, s in enumerate(scalars) if not s]
     out = np.empty((len(names), *shape))
     if out.size == 0:  # nothing to evaluate, but every given value is still checked
         if not all(_in_range(a) for a in inputs):
             _raise_first_error(arrays, qa)
         return np.moveaxis(out, 0, -1)
     rows = max(1, _BLOCK // max(1, math.prod(shape[1:])))
+    block = list(views)
     for i in range(0, shape[0], rows):
-        block = [v if s else v[i : i + rows] for v, s in zip(views, scalars, strict=True)]
-        if not all(_in_range(b) for b, s in zip(block, scalars, strict=True) if not s):
-            _raise_first_error(arrays, qa)
+        for j in arrays_only:
+            b = block[j] = views[j][i : i + rows]
+            if not _in_range(b):
+                _raise_first_error(arrays, qa)
         res = f(*block, g)
-        out[:, i : i + rows] = np.moveaxis(res, -1, 0)
+        out[:, i : i + rows] = res.T if res.ndim == 2 else np.moveaxis(res, -1, 0)
     return np.moveaxis(out, 0, -1)
 
 

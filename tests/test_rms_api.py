@@ -124,7 +124,7 @@ def test_errors_name_the_first_field_wherever_the_bad_value_is():
 
 def test_no_copy_of_float64_inputs():
     # deterministic allocation count, not a timing: result + a few blocks, no input copies
-    P = random_designs(np.random.default_rng(8), 200_000)
+    P = random_designs(np.random.default_rng(8), 10**6)
     inputs = sum(p.nbytes for p in P)
     R.rms_batch(*(p[:10] for p in P), Q, outputs=["body_acc"])  # kernel loaded outside
     tracemalloc.start()
@@ -132,4 +132,4 @@ def test_no_copy_of_float64_inputs():
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     assert out.nbytes == inputs // 5
-    assert peak < out.nbytes + 0.1 * inputs, peak / inputs  # blocks: fixed size, < 1 MB
+    assert peak < out.nbytes + 0.1 * inputs, peak / inputs  # blocks: fixed size, a few MB
