@@ -180,6 +180,7 @@ class FuzzyController:
             self._pos0 = (self._pk - self.output.lo) / hg
             self._pos1 = self._seg / hg
             self._kink = hg * hg / self._seg  # hg^2 / s_k: kinks are -1/s, +2/s, -1/s
+            self._tables_fast(peaks)
         # the grid correction cancels part of the exact area; it is only used where the grid
         # resolves every set (>= 2 cells per segment), so that cancellation stays small
         self._fast_grid = self._fast_out and 2 * self._hg <= float(np.min(self._seg))
@@ -188,6 +189,38 @@ class FuzzyController:
             # tiny the grid area is a small difference of O(1) terms: below this area
             # (a few 1e-3 of the smallest set's area) the sampled general path is used instead
             self._amin = self._hg**2 / float(np.min(self._seg))
+
+    def _tables_fast(self, peaks) -> None:
+        """Weights of the closed-form moments (:meth:`_moments_fast`) as two small matrices.
+
+        Set k clipped at h (half-bases L_k left, R_k right, 0 at a shoulder) has area
+        (L + R) / 2 * h (2 - h) and moment about its peak (R^2 - L^2) / 6 * h (3 - 3h + h^2);
+        neighbours k, k + 1 overlap in min(m, t, 1 - t), m = min(h_k, h_k+1), of area
+        s_k m' (1 - m') (m' = min(m, 1/2)), symmetric about the segment's midpoint.  The
+        aggregate (the max of the clipped sets) is their sum minus the overlaps.  Rows of
+        ``_w_exact``: area, moment; columns: h (2 - h) of the 9 sets, h (3 - 3h + h^2) of
+        the 9 sets, m' (1 - m') of the 8 segments.  ``_w_grid`` sums the kink corrections
+        of the grid interpolant: columns g of the kinks u1, ts, u2 of the 8 segments, then
+        g (3 floor + 1 + fr) of the same kinks.
+        """
+        seg = np.diff(peaks)
+        left, right = np.r_[0.0, seg], np.r_[seg, 0.0]
+        alpha, beta = (left + right) / 2, (right**2 - left**2) / 6
+        mid = 0.5 * (peaks[:-1] + peaks[1:])
+        n, m = peaks.size, seg.size
+        w = np.zeros((2, 2 * n + m))
+        w[0, :n], w[1, :n] = alpha, alpha * peaks
+        w[1, n : 2 * n] = beta
+        w[0, 2 * n :], w[1, 2 * n :] = -seg, -seg * mid
+        self._w_exact = w
+        kink = np.tile(self._hg * self._hg / seg, 3) * np.repeat([-1.0, 2.0, -1.0], m)
+        wg = np.zeros((2, 6 * m))
+        wg[0, : 3 * m] = 0.5 * kink
+        wg[1, : 3 * m] = 0.5 * self.output.lo * kink
+        wg[1, 3 * m :] = self._hg / 6.0 * kink
+        self._w_grid = wg
+        self._pos0_k = np.tile(self._pos0[:, 0], 3)[:, None]
+        self._pos1_k = np.tile(self._pos1[:, 0], 3)[:, None]
 
     @staticmethod
     def _tri(x, a, b, c):
@@ -307,48 +340,56 @@ class FuzzyController:
         Between the peaks b_k and b_k+1 only sets k and k+1 are nonzero: with t the
         fraction of the segment, the aggregate is f = max(min(h0, 1 - t), min(h1, t)),
         flat h0 on [0, u1], 1 - t on [u1, ts], t on [ts, u2], flat h1 on [u2, 1] (the
-        two clipped edges cross once, at ts).  Integrated piece by piece this is the exact
-        centroid.  The grid interpolant differs from f only through the kinks at u1, ts,
+        two clipped edges cross once, at ts).  As max(a, b) = a + b - min(a, b), its
+        exact area and moment are those of the clipped sets minus their overlaps, each a
+        polynomial in one clip level (:meth:`_tables_fast`): one matrix product with the
+        precomputed weights.  The grid interpolant differs from f only through the kinks at u1, ts,
         u2 (slope changes -1/s, +2/s, -1/s): a kink c * max(x - beta, 0) inside a grid
         cell at distances d0, d1 from its ends adds c d0 d1 / 2 to the area and
         c d0 d1 (3 beta - d0 + d1) / 6 to the moment (trapezoid minus exact integral),
         which is the grid centroid without sampling the grid.
         """
         h0, h1 = Ht[:-1], Ht[1:]
-        ts = np.where(h0 <= h1, np.minimum(h0, 0.5), np.maximum(1.0 - h1, 0.5))
-        u1 = np.minimum(1.0 - h0, ts)
-        u2 = np.maximum(h1, ts)
-        c = np.minimum(h0, 1.0 - ts)
-        w2, w3 = ts - u1, u2 - ts
-        # integrals over the segment (t in [0, 1]) of f and of (t - 1/2) f; the moment is
-        # taken about the segment's midpoint, so mirrored segments cancel (f(0, 0, 0) = 0)
-        at = h0 * u1 + h1 * (1.0 - u2) + 0.5 * (w2 * (h0 + c) + w3 * (c + h1))
-        z1, zs, z2 = u1 - 0.5, ts - 0.5, u2 - 0.5
-        mt = (
-            0.5 * (h0 * (z1 * z1 - 0.25) + h1 * (0.25 - z2 * z2))
-            + (
-                w2 * (z1 * (2.0 * h0 + c) + zs * (h0 + 2.0 * c))
-                + w3 * (zs * (2.0 * c + h1) + z2 * (c + 2.0 * h1))
-            )
-            / 6.0
-        )
-        seg = self._seg
-        area = seg * at
-        mom = area * self._mid + seg * seg * mt
+        ns, n = Ht.shape
+        S = np.empty((3 * ns - 1, n))
+        u, j, q = S[:ns], S[ns : 2 * ns], S[2 * ns :]
+        np.subtract(2.0, Ht, out=u)
+        u *= Ht  # h (2 - h)
+        np.subtract(Ht, 3.0, out=j)
+        j *= Ht
+        j += 3.0
+        j *= Ht  # h (3 - 3h + h^2)
+        np.minimum(h0, h1, out=q)
+        np.minimum(q, 0.5, out=q)  # m'
+        if grid:
+            K = np.empty((3 * (ns - 1), n))
+            u1, ts, u2 = K[: ns - 1], K[ns - 1 : 2 * (ns - 1)], K[2 * (ns - 1) :]
+            # the clipped edges cross at ts = m' where h0 <= h1, else at 1 - m'
+            np.subtract(1.0, q, out=ts)
+            np.copyto(ts, q, where=h0 <= h1)
+            np.subtract(1.0, h0, out=u1)
+            np.minimum(u1, ts, out=u1)
+            np.maximum(h1, ts, out=u2)
+        q *= 1.0 - q  # m' (1 - m')
+        area, mom = self._w_exact @ S
         if grid:
             # in grid units: kink at pos = floor + fr, d0 d1 = hg^2 fr (1 - fr), 3 beta - d0 + d1
-            # = 3 lo + hg (3 floor + 1 + fr); sa, sb sum the kinks' g and g (3 floor + 1 + fr)
-            sa = sb = 0.0
-            for u, wk in ((u1, -1.0), (ts, 2.0), (u2, -1.0)):
-                pos = self._pos0 + self._pos1 * u
-                fl = np.floor(pos)
-                fr = pos - fl
-                g = wk * fr * (1.0 - fr)
-                sa = sa + g
-                sb = sb + g * (3.0 * fl + 1.0 + fr)
-            area += self._kink * (0.5 * sa)
-            mom += self._kink * (0.5 * self.output.lo * sa + self._hg / 6.0 * sb)
-        area, mom = area.sum(axis=0), mom.sum(axis=0)
+            # = 3 lo + hg (3 floor + 1 + fr): columns g and g (3 floor + 1 + fr) of _w_grid
+            pos = self._pos1_k * K
+            pos += self._pos0_k
+            fl = np.floor(pos)
+            pos -= fl  # fr
+            G = np.empty((2 * K.shape[0], n))
+            g, gb = G[: K.shape[0]], G[K.shape[0] :]
+            np.subtract(1.0, pos, out=g)
+            g *= pos  # fr (1 - fr)
+            fl *= 3.0
+            fl += 1.0
+            fl += pos
+            np.multiply(g, fl, out=gb)
+            da, dm = self._w_grid @ G
+            area += da
+            mom += dm
         if grid:
             small = np.flatnonzero(area < self._amin)
             if small.size:
