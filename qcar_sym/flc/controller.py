@@ -47,6 +47,28 @@ def _positive(name, value, allow_zero=False):
     return v
 
 
+class _Scratch:
+    """Scratch arrays reused chunk after chunk of one batch call.
+
+    Large temporaries allocated afresh for every chunk can be mapped and page-faulted
+    anew each time (the allocator returns big blocks to the system), which costs more than
+    the arithmetic; one set per chunk shape avoids it.
+    """
+
+    def __init__(self):
+        self._arrays = {}
+
+    def __call__(self, key, shape):
+        a = self._arrays.get((key, shape))
+        if a is None:
+            a = self._arrays[(key, shape)] = np.empty(shape)
+        return a
+
+
+def _fresh(key, shape):
+    return np.empty(shape)
+
+
 class FuzzyController:
     """The paper's three-input Mamdani FLC with every open choice as a parameter.
 
@@ -277,13 +299,15 @@ class FuzzyController:
         a, v, d = self._scaled(acc, vel, defl)
         return self._levels(a.ravel(), v.ravel(), d.ravel()).T.reshape(*a.shape, len(OUTPUT_LABELS))
 
-    def _levels(self, a, v, d) -> np.ndarray:
+    def _levels(self, a, v, d, scratch=_fresh) -> np.ndarray:
         """Clip levels, shape ``(9, n)``, of saturated 1-D inputs (rows: output sets)."""
+        n = a.size
         ma, V, D = (_memberships(var, x) for var, x in zip(self.inputs, (a, v, d), strict=True))
         A = np.stack([ma[1], np.maximum(ma[0], ma[2])])  # ZE, P or N
-        W = np.minimum(np.minimum(A[:, None, :], V[None, :, :])[:, :, None, :], D[None, None, :, :])
-        W = W.reshape(-1, a.size)
-        H = np.zeros((len(self._rows), a.size))
+        AV = np.minimum(A[:, None, :], V[None, :, :], out=scratch("AV", (2, 3, n)))
+        W = np.minimum(AV[:, :, None, :], D[None, None, :, :], out=scratch("W", (2, 3, 3, n)))
+        W = W.reshape(-1, n)
+        H = scratch("H", (len(self._rows), n))
         for k, rows in enumerate(self._rows):
             if len(rows) == 1:
                 H[k] = W[rows[0]]
@@ -291,6 +315,8 @@ class FuzzyController:
                 np.maximum(W[rows[0]], W[rows[1]], out=H[k])
             elif rows:
                 np.max(W[rows], axis=0, out=H[k])
+            else:
+                H[k] = 0.0
         return H
 
     def aggregate(self, H) -> np.ndarray:
@@ -334,7 +360,7 @@ class FuzzyController:
         agg = self.aggregate(flat)
         return agg @ self._wa, agg @ self._wm
 
-    def _moments_fast(self, Ht, grid) -> tuple[np.ndarray, np.ndarray]:
+    def _moments_fast(self, Ht, grid, scratch=_fresh) -> tuple[np.ndarray, np.ndarray]:
         """(area, moment) in closed form for a Ruspini output partition; ``Ht`` is ``(9, n)``.
 
         Between the peaks b_k and b_k+1 only sets k and k+1 are nonzero: with t the
@@ -351,7 +377,7 @@ class FuzzyController:
         """
         h0, h1 = Ht[:-1], Ht[1:]
         ns, n = Ht.shape
-        S = np.empty((3 * ns - 1, n))
+        S = scratch("S", (3 * ns - 1, n))
         u, j, q = S[:ns], S[ns : 2 * ns], S[2 * ns :]
         np.subtract(2.0, Ht, out=u)
         u *= Ht  # h (2 - h)
@@ -362,7 +388,7 @@ class FuzzyController:
         np.minimum(h0, h1, out=q)
         np.minimum(q, 0.5, out=q)  # m'
         if grid:
-            K = np.empty((3 * (ns - 1), n))
+            K = scratch("K", (3 * (ns - 1), n))
             u1, ts, u2 = K[: ns - 1], K[ns - 1 : 2 * (ns - 1)], K[2 * (ns - 1) :]
             # the clipped edges cross at ts = m' where h0 <= h1, else at 1 - m'
             np.subtract(1.0, q, out=ts)
@@ -370,16 +396,16 @@ class FuzzyController:
             np.subtract(1.0, h0, out=u1)
             np.minimum(u1, ts, out=u1)
             np.maximum(h1, ts, out=u2)
-        q *= 1.0 - q  # m' (1 - m')
+        q *= np.subtract(1.0, q, out=scratch("q", q.shape))  # m' (1 - m')
         area, mom = self._w_exact @ S
         if grid:
             # in grid units: kink at pos = floor + fr, d0 d1 = hg^2 fr (1 - fr), 3 beta - d0 + d1
             # = 3 lo + hg (3 floor + 1 + fr): columns g and g (3 floor + 1 + fr) of _w_grid
-            pos = self._pos1_k * K
+            pos = np.multiply(self._pos1_k, K, out=scratch("pos", K.shape))
             pos += self._pos0_k
-            fl = np.floor(pos)
+            fl = np.floor(pos, out=scratch("fl", K.shape))
             pos -= fl  # fr
-            G = np.empty((2 * K.shape[0], n))
+            G = scratch("G", (2 * K.shape[0], n))
             g, gb = G[: K.shape[0]], G[K.shape[0] :]
             np.subtract(1.0, pos, out=g)
             g *= pos  # fr (1 - fr)
@@ -454,9 +480,11 @@ class FuzzyController:
             cen, _ = self._centroid(self._levels(a, v, d).T, method)
             return self.output_gain * cen.reshape(shape)
         out = np.empty(a.size)
+        scratch = _Scratch()
         for s in range(0, a.size, _CHUNK_FAST):
             sl = slice(s, s + _CHUNK_FAST)
-            area, mom = self._moments_fast(self._levels(a[sl], v[sl], d[sl]), grid)
+            H = self._levels(a[sl], v[sl], d[sl], scratch)
+            area, mom = self._moments_fast(H, grid, scratch)
             out[sl] = _ratio(mom, area)
         return self.output_gain * out.reshape(shape)
 
