@@ -1,16 +1,25 @@
 """Transfer-function kernels on 10^6 random designs: lambdified vs hand-written vs subs.
 
-Run: ``python bench/kernels.py [--n 1000000] [--repeat 9]``.  All three evaluate the
-four transfer functions zk/zr, zp/zr, zk/fa, zp/fa (numerator and denominator
-coefficients) in the same process; the SymPy ``subs`` route runs on a sample and is
-extrapolated linearly.  Last lines: ``kernel_vs_handwritten_numpy: <x>x`` and
-``kernel_vs_sympy_subs: <x>x`` (ratios > 1 mean the kernel is faster).
+Run: ``python bench/kernels.py [--n 1000000] [--repeat 9]``.  The coefficients of the
+four transfer functions zk/zr, zp/zr, zk/fa, zp/fa (numerators and denominators) are 31
+columns, but most are not work: the four share one denominator, two numerators repeat
+its coefficients, three coefficients are 0 and three are a parameter itself (m2, k2,
+-m1).  So all three sides evaluate only the distinct, computed coefficients (printed in
+the header): the package's code generator (:func:`qcar_sym.kernels.lambdify_array`,
+``cse``, the cheapest forms, as every kernel is built) vs the same coefficients typed by
+hand in NumPy vs SymPy ``subs`` (run on a sample and extrapolated linearly), in the same
+process, interleaved, best of N; agreement asserted.  The package's full 31-column kernel
+(:func:`qcar_sym.kernels.transfer_functions`) is timed too, for reference.  Last lines:
+``kernel_vs_handwritten_numpy: <x>x`` (hand-written as a NumPy user types it),
+``kernel_vs_sympy_subs: <x>x`` and ``kernel_vs_handwritten_numpy_inplace: <x>x`` (typed
+for speed, every product into its output row; ratios > 1 mean the kernel is faster).
 """
 
 import argparse
 import time
 
 import numpy as np
+import sympy as sp
 from timing import best_times
 
 from qcar_sym import derivation as D
@@ -20,19 +29,50 @@ from qcar_sym.symbols import parameter_symbols
 KEYS = D.TRANSFER_FUNCTIONS
 
 
+def distinct_coefficients():
+    """(distinct computed coefficients in order of first appearance, counts of the rest)."""
+    syms = parameter_symbols()
+    flat = [c for k in KEYS for p in D.transfer_function(k) for c in p.all_coeffs()]
+    kept, counts = [], {"duplicates": 0, "zeros": 0, "inputs": 0}
+    for c in flat:
+        if c == 0:
+            counts["zeros"] += 1
+        elif c in syms or -c in syms:
+            counts["inputs"] += 1
+        elif any(sp.expand(c - k) == 0 for k in kept):
+            counts["duplicates"] += 1
+        else:
+            kept.append(c)
+    return kept, len(flat), counts
+
+
 def handwritten(m1, m2, cs, k1, k2):
-    """The same coefficients typed by hand (eq. 25 and Cramer's rule), one output array.
+    """The distinct coefficients typed by hand, one output array (n, 6).
 
     Written the fast way (contiguous rows, returned as a transposed view), the same
     memory layout as the kernel, so the ratio measures the generated code only.
+    Order: k2 cs, k2 k1, m1 m2, (m1 + m2) cs, k2 m1 + (m1 + m2) k1, k2 m1.
     """
-    n = m1.shape[0]
-    out = np.empty((31, n))
-    den = (m1 * m2, (m1 + m2) * cs, k2 * m1 + (m1 + m2) * k1, k2 * cs, k2 * k1)
-    k2cs, k2k1 = den[3], den[4]
-    cols = [k2cs, k2k1, *den, k2 * m1, k2cs, k2k1, *den, m2, 0.0, k2, *den, -m1, 0.0, 0.0, *den]
-    for i, c in enumerate(cols):
+    out = np.empty((6, m1.shape[0]))
+    M = m1 + m2
+    k2m1 = k2 * m1
+    for i, c in enumerate((k2 * cs, k2 * k1, m1 * m2, M * cs, k2m1 + M * k1, k2m1)):
         out[i] = c
+    return out.T
+
+
+def handwritten_inplace(m1, m2, cs, k1, k2):
+    """The same, written for speed: every product straight into its row (``out=``), no
+    temporaries and no copies (what the kernel's wrapper could do, see the report line)."""
+    out = np.empty((6, m1.shape[0]))
+    M = m1 + m2
+    np.multiply(k2, cs, out=out[0])
+    np.multiply(k2, k1, out=out[1])
+    np.multiply(m1, m2, out=out[2])
+    np.multiply(M, cs, out=out[3])
+    np.multiply(k2, m1, out=out[5])
+    np.multiply(M, k1, out=out[4])
+    out[4] += out[5]
     return out.T
 
 
@@ -46,31 +86,44 @@ def main():
     base = np.array([200.0, 33.0, 1600.0, 9000.0, 2e5])
     P = tuple(b * rng.uniform(0.7, 1.3, a.n) for b in base)
 
-    kern = kernels.transfer_functions(KEYS)
-    kern(*(p[:10] for p in P))  # compile outside the timing
+    exprs, n_cols, counts = distinct_coefficients()
+    kern = kernels.lambdify_array(exprs, (len(exprs),), cheapest=True)
+    full = kernels.transfer_functions(KEYS)
+    full(*(p[:10] for p in P))  # load outside the timing
     res = kern(*P)
-    flat = np.concatenate([np.concatenate(res[k], axis=-1) for k in KEYS], axis=-1)
-    np.testing.assert_allclose(flat, handwritten(*P), rtol=1e-14)
+    np.testing.assert_allclose(res, handwritten(*P), rtol=1e-15)
+    np.testing.assert_allclose(res, handwritten_inplace(*P), rtol=1e-15)
+    flat = np.concatenate([np.concatenate(full(*P)[k], axis=-1) for k in KEYS], axis=-1)
+    assert all(np.any(np.all(flat == res[:, [j]], axis=0)) for j in range(len(exprs)))
 
-    t_kernel, t_hand = best_times([lambda: kern(*P), lambda: handwritten(*P)], a.repeat)
+    t_kernel, t_hand, t_inplace, t_full = best_times(
+        [lambda: kern(*P), lambda: handwritten(*P), lambda: handwritten_inplace(*P), lambda: full(*P)],
+        a.repeat,
+    )
 
     syms = parameter_symbols()
-    polys = [D.transfer_function(k) for k in KEYS]
-    exprs = [c for nm, dn in polys for c in (*nm.all_coeffs(), *dn.all_coeffs())]
     m = a.subs_sample
     t0 = time.perf_counter()
     sample = np.array(
         [[float(e.subs(dict(zip(syms, (p[i] for p in P), strict=True)))) for e in exprs] for i in range(m)]
     )
     t_subs = (time.perf_counter() - t0) * a.n / m
-    np.testing.assert_allclose(sample, flat[:m], rtol=1e-12)
+    np.testing.assert_allclose(sample, res[:m], rtol=1e-12)
 
-    print(f"designs: {a.n}, transfer functions: {', '.join(KEYS)}, best of {a.repeat}")
-    print(f"lambdified kernel (cse) : {t_kernel * 1e3:10.2f} ms")
-    print(f"hand-written NumPy      : {t_hand * 1e3:10.2f} ms")
-    print(f"SymPy subs (extrapolated from {m}) : {t_subs:10.1f} s")
+    print(
+        f"designs: {a.n}, transfer functions: {', '.join(KEYS)}, best of {a.repeat}; outputs: the "
+        f"{len(exprs)} distinct computed coefficients of {n_cols} ({counts['duplicates']} duplicates, "
+        f"{counts['zeros']} zeros and {counts['inputs']} copies of a parameter left out): "
+        + ", ".join(str(e) for e in exprs)
+    )
+    print(f"lambdified kernel (cse), distinct outputs : {t_kernel * 1e3:10.2f} ms")
+    print(f"hand-written NumPy, distinct outputs      : {t_hand * 1e3:10.2f} ms")
+    print(f"hand-written NumPy, in place (out=)       : {t_inplace * 1e3:10.2f} ms")
+    print(f"SymPy subs (extrapolated from {m})        : {t_subs:10.1f} s")
+    print(f"for reference, the package's 31-column kernel: {t_full * 1e3:.2f} ms")
     print(f"kernel_vs_handwritten_numpy: {t_hand / t_kernel:.2f}x")
     print(f"kernel_vs_sympy_subs: {t_subs / t_kernel:.0f}x")
+    print(f"kernel_vs_handwritten_numpy_inplace: {t_inplace / t_kernel:.2f}x")
 
 
 if __name__ == "__main__":
