@@ -1,4 +1,4 @@
-"""Benchmark: the package's batched closed loop vs a whole-loop numba reference (one run).
+"""Benchmark: the package's batched closed loop vs a whole-loop numba reference.
 
 64 simulations (8 designs x 8 road seeds) of the quarter car with the fuzzy controller,
 10 s at 1 kHz on the ISO 8608 class C road (speed 20 m/s).  The reference, written here,
@@ -9,9 +9,10 @@ exact step and acceleration row computed once, inside the timing, as ours does).
 :func:`qcar_sym.batch_simulate.simulate_batch` on the same 64 road records as one batch,
 as a sweep chunk runs them (default engine: numba), timed from the designs to the states
 and forces: linear models, sensors, discretisation, controller set-up and the loop.  The
-outputs (computed on access) and the metrics of a sweep row are timed separately, and so
-is the NumPy engine.  Reference and ours are timed interleaved, best of 3; the forces must
-agree to 1e-9 of their peak.
+outputs (computed on access) and the metrics of a sweep row are timed separately (once:
+they are kept after the first access), and so is the NumPy engine (best of 3).  Reference
+and ours are timed interleaved, 3 runs each, best kept; the forces must agree to 1e-8 N
+(measured 2.4e-9 N).
 
 Usage: ``python bench/closed_loop.py``
 """
@@ -143,11 +144,13 @@ def run_ours():
 ref = run_reference()  # compiles the reference
 ours = run_ours()  # compiles (or loads) ours
 assert ours.engine == "numba", ours.engine
-np.testing.assert_allclose(ours.u[:, :, 0], ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+TOL_N = 1e-8  # a little above the measured 2.4e-9 N (operation order), peak force ~3 kN
+np.testing.assert_allclose(ours.u[:, :, 0], ref, rtol=0, atol=TOL_N)
 t_ref, t_ours = best_times([run_reference, run_ours], 3)
 print(f"64 simulations of 10 s at 1 kHz, fuzzy, {ROAD}: numba reference {t_ref:.3f} s, ours {t_ours:.3f} s")
-print(f"max |fa_ours - fa_ref| = {np.abs(ours.u[:, :, 0] - ref).max():.2g} N")
-(t_np,) = best_times([lambda: simulate_batch(cars, r, FS, "fuzzy", engine="numpy")], 1)
+print(f"max |fa_ours - fa_ref| = {np.abs(ours.u[:, :, 0] - ref).max():.2g} N (asserted <= {TOL_N:g} N)")
+(t_np,) = best_times([lambda: simulate_batch(cars, r, FS, "fuzzy", engine="numpy")], 3)
+# one run: the outputs are computed on first access and then kept, so a repeat times a lookup
 (t_metrics,) = best_times([lambda: [ours.summary(i) for i in range(len(cars))]], 1)
 print(f"NumPy engine (no numba) {t_np:.2f} s; outputs and summary metrics of the 64 rows {t_metrics:.3f} s")
 print(f"closed_loop_vs_numba_loop: {t_ref / t_ours:.2f}x")
