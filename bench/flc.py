@@ -17,8 +17,8 @@ comparison is timed in interleaved rounds, best round kept (``timing.best_times`
    fresh inputs a round): ``flc_scalar_vs_skfuzzy_scalar``.
 3. The closed loop on the bump road at 1 kHz, our controller vs CSS in the same loop
    (same plant stepping), over the same 1 s (0.4-1.4 s, the bump and the response; a
-   fresh CSS each run, so no run reuses another's memo), 3 runs a side, interleaved, no
-   extrapolation: ``closed_loop_vs_skfuzzy_loop``.
+   fresh CSS each run, so no run reuses another's memo), 3 runs of CSS and 9 of ours (3
+   a round), interleaved, no extrapolation: ``closed_loop_vs_skfuzzy_loop``.
 
 Agreement is asserted at the measured error, and the differences printed: the
 hand-vectorised path samples the same 161-point grid as our grid centroid (round-off
@@ -182,7 +182,7 @@ print(
     f"(asserted <= {TOL_GRID_CSS}, {TOL_EXACT_CSS} N); max |ours_grid - skfuzzy vectorised| {d_vec:.2g} N (<= {TOL_SAME_GRID} N)"
 )
 
-# --- 3: closed loop, the same 1 s on both sides, 3 runs each, interleaved
+# --- 3: closed loop, the same 1 s on both sides, interleaved
 car = QuarterCar.paper()
 _, zr, _ = road_profile("bump", 10.0, 1000.0)
 window = zr[400:1400]  # 0.4-1.4 s: at rest, the bump at 0.5-0.7 s, the response
@@ -203,19 +203,19 @@ class CSSController:
 
 
 loops = {}
-t_loop, t_sk = best_times(
-    [
-        lambda: loops.__setitem__("ours", simulate(car, window, 1000.0, ours_ctrl)),
-        lambda: loops.__setitem__("css", simulate(car, window, 1000.0, CSSController())),
-    ],
+# ours is short (tens of ms): 3 runs in each round, so 9 against CSS's 3
+*t_ours, t_sk = best_times(
+    [lambda: loops.__setitem__("ours", simulate(car, window, 1000.0, ours_ctrl))] * 3
+    + [lambda: loops.__setitem__("css", simulate(car, window, 1000.0, CSSController()))],
     ROUNDS,
 )
+t_loop = min(t_ours)
 d_loop = float(np.max(np.abs(loops["ours"].fa - loops["css"].fa)))
 assert d_loop <= TOL_LOOP, d_loop
 (t_full,) = best_times([lambda: simulate(car, zr, 1000.0, ours_ctrl)], ROUNDS)
 print(
     f"closed loop, 1 s at 1 kHz around the bump: ours {t_loop:.3f} s, skfuzzy in the loop {t_sk:.1f} s "
-    f"(best of {ROUNDS} each, interleaved); max |fa_ours - fa_CSS| {d_loop:.3g} N (<= {TOL_LOOP} N, "
+    f"(best of {3 * ROUNDS} and {ROUNDS}, interleaved); max |fa_ours - fa_CSS| {d_loop:.3g} N (<= {TOL_LOOP} N, "
     f"peak |fa| {np.max(np.abs(loops['ours'].fa)):.0f} N); "
     f"ours on the whole 10 s: {t_full:.3f} s"
 )
