@@ -6,7 +6,7 @@ columns, but most are not work: the four share one denominator, two numerators r
 its coefficients, three coefficients are 0 and three are a parameter itself (m2, k2,
 -m1).  So all three sides evaluate only the distinct, computed coefficients (printed in
 the header): the package's code generator (:func:`qcar_sym.kernels.lambdify_array`,
-``cse``, the cheapest forms, as every kernel is built) vs the same coefficients typed by
+``cse``, as the transfer-function kernels are built) vs the same coefficients typed by
 hand in NumPy vs SymPy ``subs`` (run on a sample and extrapolated linearly), in the same
 process, interleaved, best of N; agreement asserted.  The package's full 31-column kernel
 (:func:`qcar_sym.kernels.transfer_functions`) is timed too, for reference.  Last lines:
@@ -16,6 +16,7 @@ for speed, every product into its output row; ratios > 1 mean the kernel is fast
 """
 
 import argparse
+import inspect
 import time
 
 import numpy as np
@@ -87,7 +88,9 @@ def main():
     P = tuple(b * rng.uniform(0.7, 1.3, a.n) for b in base)
 
     exprs, n_cols, counts = distinct_coefficients()
-    kern = kernels.lambdify_array(exprs, (len(exprs),), cheapest=True)
+    # built as the package builds its transfer-function kernels (same ``cheapest`` choice)
+    cheapest = inspect.signature(kernels.polynomial_pairs_kernel).parameters["cheapest"].default
+    kern = kernels.lambdify_array(exprs, (len(exprs),), cheapest=cheapest)
     full = kernels.transfer_functions(KEYS)
     full(*(p[:10] for p in P))  # load outside the timing
     res = kern(*P)
