@@ -11,6 +11,8 @@ through the white-velocity intensity q = pi R V (:mod:`qcar_sym.road`).
 from __future__ import annotations
 
 import math
+import os
+from functools import cache
 
 import numpy as np
 
@@ -72,7 +74,7 @@ def _check_q(q) -> np.ndarray:
 
 #: Designs per block of :func:`rms_batch`: a block's inputs and the kernel's temporaries
 #: stay in cache, and the extra memory of a call is its result plus a few blocks.
-_BLOCK = 65536
+_BLOCK = 131072
 _MIN, _MAX = np.minimum.reduce, np.maximum.reduce
 _MAX_BITS = np.float64(np.finfo(np.float64).max).view(np.uint64)  # 0x7FEFFFFFFFFFFFFF
 
@@ -185,15 +187,49 @@ def rms_batch(
             _raise_first_error(arrays, qa)
         return np.moveaxis(out, 0, -1)
     rows = max(1, _BLOCK // max(1, math.prod(shape[1:])))
-    block = list(views)
-    for i in range(0, shape[0], rows):
+
+    def block(i: int) -> bool:
+        # validate and evaluate rows i .. i + rows; False (nothing written) if out of range
+        part = list(views)
         for j in arrays_only:
-            b = block[j] = views[j][i : i + rows]
+            b = part[j] = views[j][i : i + rows]
             if not _in_range(b):
-                _raise_first_error(arrays, qa)
-        res = f(*block, g)
+                return False
+        res = f(*part, g)
         out[:, i : i + rows] = res.T if res.ndim == 2 else np.moveaxis(res, -1, 0)
+        return True
+
+    starts = range(0, shape[0], rows)
+    pool = _pool() if len(starts) > 1 else None
+    ok = all(pool.map(block, starts)) if pool is not None else all(block(i) for i in starts)
+    if not ok:
+        _raise_first_error(arrays, qa)
     return np.moveaxis(out, 0, -1)
+
+
+@cache
+def _threads() -> int:
+    try:
+        n = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # not on Linux
+        n = os.cpu_count() or 1
+    return max(1, min(n, 8))
+
+
+_POOL: list = []
+
+
+def _pool():
+    """Threads for the blocks of :func:`rms_batch` (NumPy releases the GIL in its loops);
+    None on a one-core machine.  Blocks are independent, so the result does not depend
+    on the number of threads."""
+    if _threads() < 2:
+        return None
+    if not _POOL:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL.append(ThreadPoolExecutor(_threads(), thread_name_prefix="qcar_sym-rms"))
+    return _POOL[0]
 
 
 def rms(

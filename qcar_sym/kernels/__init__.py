@@ -113,7 +113,9 @@ def _cheapest(expr: sp.Expr) -> sp.Expr:
         cand = _cheapest_polynomial(num, sums) / _cheapest_polynomial(den, sums)
         return min([expr, sp.factor(expr), cand], key=sp.count_ops)
     if isinstance(expr, sp.Pow) and expr.exp == sp.S.Half and expr.base.is_rational_function(*syms):
-        return sp.Pow(_cheapest(expr.base), sp.S.Half, evaluate=False)
+        # UnevaluatedExpr: cse rebuilds expressions, which would split the square root of
+        # a product of positive symbols into one square root per factor (one pass each)
+        return sp.Pow(sp.UnevaluatedExpr(_cheapest(expr.base)), sp.S.Half, evaluate=False)
     return expr
 
 
@@ -165,8 +167,14 @@ def _kernel(payload: dict) -> Callable:
         # scalar argument costs no array operations; results are broadcast on writing.
         arrays = [np.asarray(v, dtype=dtype) for v in values]
         batch = np.broadcast_shapes(*(a.shape for a in arrays))
+        values = f(*arrays)
+        if n == 1:  # one result: returned as computed (no copy) when it has the batch shape
+            v = np.asarray(values[0], dtype=dtype)
+            if v.shape != batch or any(np.may_share_memory(v, a) for a in arrays):
+                v = np.broadcast_to(v, batch).copy()  # never hand back (a view of) an input
+            return v.reshape(batch + shape)
         out = np.empty((n, *batch), dtype=dtype)
-        for i, v in enumerate(f(*arrays)):
+        for i, v in enumerate(values):
             out[i] = v
         return np.moveaxis(out, 0, -1).reshape(batch + shape)
 
