@@ -87,8 +87,10 @@ def directory() -> Path:
     env = os.environ.get(ENV)
     if env:
         return Path(env).expanduser()
-    import platformdirs
-
+    try:
+        import platformdirs
+    except ImportError:  # pragma: no cover - it is pinned in environment.txt
+        return Path.home() / ".cache" / "qcar_sym"
     return Path(platformdirs.user_cache_dir("qcar_sym", appauthor=False))
 
 
@@ -242,6 +244,31 @@ def _first_existing(p: Path) -> Path:
     while not p.exists() and p != p.parent:
         p = p.parent
     return p
+
+
+def prune() -> int:
+    """Delete the entries of other source (older commits, other SymPy); the number deleted."""
+    d = directory()
+    if not d.is_dir():
+        return 0
+    today = {source_key(), *_model_keys()}
+    n = 0
+    for f in [*d.glob("*.json"), *d.glob("*.pkl")]:
+        try:
+            if f.suffix == ".json":
+                key = json.loads(f.read_text(encoding="utf-8")).get("key")
+            else:
+                with open(f, "rb") as fh:
+                    key = pickle.load(fh)[2]
+        except Exception:  # unreadable: not an entry of today either
+            key = None
+        if key not in today:
+            try:
+                f.unlink()
+                n += 1
+            except OSError:
+                pass
+    return n
 
 
 def clear() -> int:

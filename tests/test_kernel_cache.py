@@ -192,3 +192,26 @@ def test_with_a_warm_cache_the_numeric_layers_do_not_import_sympy(tmp_path):
     assert first.returncode == 0, first.stderr
     assert first.stdout.strip() == "True"  # cold: derived
     assert run().stdout.strip() == "False"  # warm: SymPy never imported
+
+
+def test_persistent_expressions_survive_corruption_and_prune_keeps_only_todays(cache_dir):
+    calls = []
+
+    @disk.persistent
+    def derived(n):
+        calls.append(n)
+        return sp.expand((x + y) ** n)
+
+    first = derived(3)
+    derived.cache_clear()  # a new process: memory empty, disk warm
+    assert derived(3) == first and calls == [3]
+    (pkl,) = cache_dir.glob("*.pkl")
+    pkl.write_bytes(pkl.read_bytes()[:20])  # truncated
+    derived.cache_clear()
+    assert derived(3) == first and calls == [3, 3] and disk.STATS.rebuilt == 1
+    # an entry of other source: pruned; today's kernel and expression: kept
+    K.compiled("test.pair", _spec([]))
+    disk.store("test.old", "0" * 64, {"source": "", "args": [], "shape": [], "dtype": "f", "meta": {}})
+    assert len(list(cache_dir.iterdir())) == 3
+    assert disk.prune() == 1
+    assert sorted(p.suffix for p in cache_dir.iterdir()) == [".json", ".pkl"]

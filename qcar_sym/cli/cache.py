@@ -1,4 +1,4 @@
-"""``cache``: the on-disk cache of derived kernels (``info``, ``clear``).
+"""``cache``: the on-disk cache of derived kernels (``info``, ``prune``, ``clear``).
 
 The cache lives in ``$QCAR_SYM_CACHE_DIR`` or the user cache directory; see
 :mod:`qcar_sym.diskcache`.
@@ -15,6 +15,10 @@ ORDER = 95
 def run(args) -> int:
     from .. import diskcache as disk
 
+    if args.action == "prune":
+        n = disk.prune()
+        print(f"removed {n} stale cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
+        return 0
     if args.action == "clear":
         n = disk.clear()
         print(f"removed {n} cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
@@ -37,17 +41,20 @@ def run(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser(
         "cache",
-        help="the on-disk cache of derived kernels: info or clear",
+        help="the on-disk cache of derived kernels: info, prune or clear",
         description=(
             "Derived kernels are stored as generated source, keyed on a hash of the source that "
-            "derives them and the SymPy version. 'info' shows where and what; 'clear' deletes all "
-            "entries (they are derived again when next needed). QCAR_SYM_CACHE_DIR overrides the "
+            "derives them and the SymPy version. 'info' shows where and what; 'prune' deletes the "
+            "entries of other source (older commits); 'clear' deletes all entries (they are derived "
+            "again when next needed). QCAR_SYM_CACHE_DIR overrides the "
             "directory."
         ),
         epilog="example: python -m qcar_sym cache info",
     )
     p.add_argument(
-        "action", choices=("info", "clear"), help="info: show the cache; clear: delete its entries"
+        "action",
+        choices=("info", "prune", "clear"),
+        help="info: show the cache; prune: delete the entries of other source; clear: delete all",
     )
     p.add_argument("--json", action="store_true", help="info as one JSON object")
     p.set_defaults(func=run)
