@@ -22,7 +22,9 @@ def test_ci_runs_the_readme_test_command_verbatim():
         assert tool in cmd
     assert "--nbval-lax" not in cmd
     # stored outputs are refreshed with the default BLAS threads and checked under one
-    assert "OPENBLAS_NUM_THREADS=1 python -m pytest tests notebooks" in cmd
+    assert "OPENBLAS_NUM_THREADS=1 python -m pytest notebooks tests" in cmd
+    # two workers; each notebook's cells stay together, in order, on one kernel
+    assert "-n 2 --dist loadfile" in cmd and "pytest-xdist" in (ROOT / "environment.txt").read_text()
 
 
 def test_environment_pins_everything_and_installs_the_package():
