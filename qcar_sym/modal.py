@@ -50,10 +50,59 @@ def residues(car: QuarterCar, key: str) -> tuple[np.ndarray, np.ndarray, np.ndar
     return sig.residue(num, den)
 
 
+def ss2tf(A: np.ndarray, b: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Transfer functions ``C (sI - A)^-1 b`` of one input: numerator rows and det(sI - A).
+
+    MATLAB's and SciPy's ``ss2tf`` algorithm (D = 0): ``den = poly(A)`` and row i of the
+    numerator ``poly(A - b c_i) - den``.  Here so that the paper's route needs no
+    ``scipy.signal`` import (0.7 s); ``tests/test_analysis.py`` checks it against SciPy's.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> num, den = ss2tf(np.array([[0.0, 1.0], [-2.0, -3.0]]), np.array([0.0, 1.0]), np.eye(2))
+    >>> num.round(12).tolist(), den.tolist()
+    ([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]], [1.0, 3.0, 2.0])
+    """
+    den = np.poly(A)
+    num = np.array([np.poly(A - np.outer(b, c)) - den for c in np.atleast_2d(C)])
+    return num, den
+
+
+def residue(b, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Partial fractions ``b/a = sum r_i / (s - p_i) + k(s)`` for simple poles (MATLAB's ``residue``).
+
+    ``k`` is the quotient of ``polydiv(b, a)`` (empty if deg b < deg a) and
+    ``r_i = rem(p_i) / a'(p_i)``.  Repeated poles (to 1e-6 relative) are handed to
+    :func:`scipy.signal.residue`.
+
+    Examples
+    --------
+    >>> r, p, k = residue([1.0, 0.0, 0.0], [1.0, 3.0, 2.0])  # s^2 / ((s + 1)(s + 2))
+    >>> sorted(np.round(r.real, 12).tolist()), k.tolist()
+    ([-4.0, 1.0], [1.0])
+    """
+    b = np.trim_zeros(np.atleast_1d(np.asarray(b, dtype=float)), "f")
+    a = np.trim_zeros(np.atleast_1d(np.asarray(a, dtype=float)), "f")
+    p = np.roots(a)
+    gaps = np.abs(p[:, None] - p[None, :])
+    np.fill_diagonal(gaps, np.inf)
+    if len(p) > 1 and np.min(gaps) <= 1e-6 * np.max(np.abs(p)):
+        import scipy.signal as sig  # repeated poles need its grouping
+
+        return sig.residue(b, a)
+    if len(b) < len(a):
+        k, rem = np.empty(0), b
+    else:
+        k, rem = np.polydiv(b, a)
+    r = np.polyval(rem, p) / np.polyval(np.polyder(a), p)
+    return r, p, k
+
+
 def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
     """Approach 2 of sec. 3: state space -> ``ss2tf`` -> ``residue`` (the poles p).
 
-    As in the paper, input fa and outputs (zk, zp).  ``paper_r, paper_k`` reproduce the
+    As in the paper (:func:`ss2tf`, :func:`residue`), input fa and outputs (zk, zp).  ``paper_r, paper_k`` reproduce the
     paper's printout: MATLAB's ``residue(num, den)`` with the 2-row ``num`` of ``ss2tf``
     reads the matrix column by column as *one* polynomial of degree 5, a polynomial
     without meaning (hence a direct term of two entries).  ``r_zk``, ``r_zp`` are the
@@ -61,14 +110,12 @@ def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
     """
     A, B = linear.state_space(car)
     C = np.eye(4)[:2]
-    import scipy.signal as sig  # imported when used (it costs 0.7 s)
-
-    num, den = sig.ss2tf(A, B[:, [0]], C, np.zeros((2, 1)))
+    num, den = ss2tf(A, B[:, 0], C)
     num = np.where(np.abs(num) < 1e-9 * np.abs(num).max(), 0.0, num)  # round-off of exact zeros
     flat = np.trim_zeros(num.flatten(order="F"), "f")
-    r, p, k = sig.residue(flat, den)
-    r_zk, p_zk, _ = sig.residue(num[0], den)
-    r_zp, _, _ = sig.residue(num[1], den)
+    r, p, k = residue(flat, den)
+    r_zk, p_zk, _ = residue(num[0], den)
+    r_zp, _, _ = residue(num[1], den)
     order = _order(p)
     order_zk = _order(p_zk)
     return {

@@ -265,3 +265,31 @@ def test_generalised_eig_matches_scipy_direct():
     g = modal.poles_by_generalised_eig(car)
     w = sla.eigvals(g["A"], g["B"])
     assert _match(g["poles"], w) < 1e-12
+
+
+@given(cars())
+def test_ss2tf_and_residue_agree_with_scipy_signal(car):
+    import scipy.signal as sig
+
+    A, B = linear.state_space(car)
+    C = np.eye(4)[:2]
+    num, den = modal.ss2tf(A, B[:, 0], C)
+    num_s, den_s = sig.ss2tf(A, B[:, [0]], C, np.zeros((2, 1)))
+    np.testing.assert_allclose(den, den_s, rtol=1e-13)
+    np.testing.assert_allclose(num, num_s, rtol=0, atol=1e-9 * np.abs(num_s).max())
+    for b in (num_s[0], num_s[1], np.trim_zeros(num_s.flatten(order="F"), "f")):
+        r, p, k = modal.residue(b, den_s)
+        r_s, p_s, k_s = sig.residue(b, den_s)
+        np.testing.assert_allclose(k, k_s, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(k_s).max(initial=0)))
+        for ri, pi in zip(r, p, strict=True):
+            j = np.argmin(np.abs(p_s - pi))
+            assert abs(pi - p_s[j]) <= 1e-9 * abs(pi)
+            assert abs(ri - r_s[j]) <= 1e-7 * np.abs(r_s).max()
+
+
+def test_residue_hands_repeated_poles_to_scipy():
+    import scipy.signal as sig
+
+    b, a = [1.0, 2.0], np.poly([-1.0, -1.0, -3.0])
+    for x, y in zip(modal.residue(b, a), sig.residue(b, a), strict=True):
+        np.testing.assert_allclose(x, y)
