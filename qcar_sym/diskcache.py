@@ -160,16 +160,24 @@ def store(name: str, key: str, payload: dict) -> bool:
     """Write an entry atomically; False (and nothing raised) when the directory is unusable."""
     payload = {**payload, "format": FORMAT, "name": name, "key": key}
     payload["digest"] = _digest(payload)
+    return _write_atomic(
+        entry_name(name, key), lambda f: f.write(json.dumps(payload, sort_keys=True).encode())
+    )
+
+
+def _write_atomic(file_name: str, write) -> bool:
+    """``write(binary file)`` into a temporary file, then rename it to ``file_name`` in the
+    cache directory; False (counted, nothing raised) when the directory is unusable."""
     d = directory()
     tmp = None
     try:
         d.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".json")
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(payload, f, sort_keys=True)
-        os.replace(tmp, d / entry_name(name, key))
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=Path(file_name).suffix)
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+        os.replace(tmp, d / file_name)
         return True
-    except OSError as e:
+    except (OSError, pickle.PicklingError, TypeError, AttributeError) as e:
         STATS.write_errors += 1
         STATS.last_error = f"{type(e).__name__}: {e}"
         if tmp is not None:
@@ -308,23 +316,11 @@ def _load_pickle(name: str, key: str):
 
 
 def _store_pickle(name: str, key: str, value) -> None:
-    d = directory()
-    tmp = None
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".pkl")
-        with os.fdopen(fd, "wb") as f:
-            pickle.dump((FORMAT, name, key), f)
-            pickle.dump(value, f)
-        os.replace(tmp, d / _pickle_name(name, key))
-    except (OSError, pickle.PicklingError, TypeError, AttributeError) as e:
-        STATS.write_errors += 1
-        STATS.last_error = f"{type(e).__name__}: {e}"
-        if tmp is not None:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
+    def write(f):
+        pickle.dump((FORMAT, name, key), f)
+        pickle.dump(value, f)
+
+    _write_atomic(_pickle_name(name, key), write)
 
 
 _MISSING = object()
