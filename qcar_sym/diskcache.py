@@ -135,11 +135,11 @@ def load(name: str, key: str) -> dict | None:
     """The stored payload of kernel ``name`` under ``key``, or None (absent or unusable)."""
     path = directory() / entry_name(name, key)
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     except OSError:
         return None
     try:
-        payload = json.loads(text)
+        payload = json.loads(raw.decode("utf-8"))
         ok = (
             isinstance(payload, dict)
             and payload.get("format") == FORMAT
@@ -242,10 +242,31 @@ def _model_keys() -> set[str]:
 
 
 def model_files(model) -> tuple[str, ...]:
-    """The file that defines ``model`` (added to its kernels' key)."""
+    """The file that defines ``model`` and the model files it imports, transitively
+    (added to its kernels' key: a model may build on the data of another)."""
     mod = sys.modules.get(model.build.__module__)
     f = getattr(mod, "__file__", None)
-    return (str(Path(f).resolve()),) if f else ()
+    return _model_file_closure(str(Path(f).resolve())) if f else ()
+
+
+@_memo
+def _model_file_closure(path: str) -> tuple[str, ...]:
+    import ast
+
+    pkg = Path(path).parent
+    seen, todo = set(), [Path(path)]
+    while todo:
+        f = todo.pop()
+        if f in seen or not f.exists():
+            continue
+        seen.add(f)
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                if node.level == 1 and node.module:  # from .quarter import ...
+                    todo.append(pkg / (node.module.split(".")[0] + ".py"))
+                elif node.level == 0 and (node.module or "").startswith("qcar_sym.models."):
+                    todo.append(pkg / (node.module.split(".")[2] + ".py"))
+    return tuple(sorted(str(s) for s in seen))
 
 
 def _first_existing(p: Path) -> Path:

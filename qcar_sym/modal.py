@@ -73,7 +73,8 @@ def residue(b, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Partial fractions ``b/a = sum r_i / (s - p_i) + k(s)`` for simple poles (MATLAB's ``residue``).
 
     ``k`` is the quotient of ``polydiv(b, a)`` (empty if deg b < deg a) and
-    ``r_i = rem(p_i) / a'(p_i)``.  Repeated poles (to 1e-6 relative) are handed to
+    ``r_i = rem(p_i) / a'(p_i)``.  Poles closer than 1e-3 (relative; SciPy's grouping
+    tolerance: ``np.roots`` spreads a triple root by about eps^(1/3)) are handed to
     :func:`scipy.signal.residue`.
 
     Examples
@@ -87,7 +88,7 @@ def residue(b, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     p = np.roots(a)
     gaps = np.abs(p[:, None] - p[None, :])
     np.fill_diagonal(gaps, np.inf)
-    if len(p) > 1 and np.min(gaps) <= 1e-6 * np.max(np.abs(p)):
+    if len(p) > 1 and np.min(gaps) <= 1e-3 * np.max(np.abs(p)):
         import scipy.signal as sig  # repeated poles need its grouping
 
         return sig.residue(b, a)

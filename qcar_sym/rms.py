@@ -170,7 +170,11 @@ def rms_batch(
     arrays = [np.asarray(a, dtype=float) for a in (m1, m2, cs, k1, k2)]
     qa = np.asarray(q, dtype=float)
     inputs = [*arrays, qa]
-    shape = np.broadcast_shapes(*(a.shape for a in inputs))
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in inputs))
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in zip((*PARAMETERS, "q"), inputs, strict=True))
+        raise InputError(f"the inputs do not broadcast together: {shapes}") from None
     scalars = [a.ndim == 0 for a in inputs]
     if not all(_in_range(a) for a, s in zip(inputs, scalars, strict=True) if s):
         _raise_first_error(arrays, qa)
@@ -187,6 +191,7 @@ def rms_batch(
             _raise_first_error(arrays, qa)
         return np.moveaxis(out, 0, -1)
     rows = max(1, _BLOCK // max(1, math.prod(shape[1:])))
+    errstate = np.geterr()  # the caller's floating-point error handling, in every thread
 
     def block(i: int) -> bool:
         # validate and evaluate rows i .. i + rows; False (nothing written) if out of range
@@ -195,7 +200,8 @@ def rms_batch(
             b = part[j] = views[j][i : i + rows]
             if not _in_range(b):
                 return False
-        res = f(*part, g)
+        with np.errstate(**errstate):
+            res = f(*part, g)
         out[:, i : i + rows] = res.T if res.ndim == 2 else np.moveaxis(res, -1, 0)
         return True
 
@@ -230,6 +236,11 @@ def _pool():
 
         _POOL.append(ThreadPoolExecutor(_threads(), thread_name_prefix="qcar_sym-rms"))
     return _POOL[0]
+
+
+# a forked child inherits the pool object but not its threads: it starts a pool of its own
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_POOL.clear)
 
 
 def rms(

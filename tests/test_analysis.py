@@ -280,6 +280,7 @@ def test_ss2tf_and_residue_agree_with_scipy_signal(car):
     for b in (num_s[0], num_s[1], np.trim_zeros(num_s.flatten(order="F"), "f")):
         r, p, k = modal.residue(b, den_s)
         r_s, p_s, k_s = sig.residue(b, den_s)
+        assert len(p) == len(p_s) and len(r) == len(r_s)
         np.testing.assert_allclose(k, k_s, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(k_s).max(initial=0)))
         for ri, pi in zip(r, p, strict=True):
             j = np.argmin(np.abs(p_s - pi))
@@ -287,9 +288,10 @@ def test_ss2tf_and_residue_agree_with_scipy_signal(car):
             assert abs(ri - r_s[j]) <= 1e-7 * np.abs(r_s).max()
 
 
-def test_residue_hands_repeated_poles_to_scipy():
+@pytest.mark.parametrize("roots", [[-1.0, -1.0, -3.0], [-2.0, -2.0, -2.0, -5.0]], ids=["double", "triple"])
+def test_residue_hands_repeated_poles_to_scipy(roots):
     import scipy.signal as sig
 
-    b, a = [1.0, 2.0], np.poly([-1.0, -1.0, -3.0])
+    b, a = [1.0, 2.0], np.poly(roots)
     for x, y in zip(modal.residue(b, a), sig.residue(b, a), strict=True):
         np.testing.assert_allclose(x, y)

@@ -56,25 +56,32 @@ def test_a_miss_derives_and_stores_then_a_hit_derives_nothing(cache_dir):
 
 def test_the_library_kernels_from_the_cache_equal_the_freshly_derived_ones(cache_dir):
     from qcar_sym.derivation import rms as DR
+    from qcar_sym.kernels import _cheapest
     from qcar_sym.kernels import rms as KR
 
+    outs = ("body_acc", "tyre_load_ratio")
     rng = np.random.default_rng(3)
     p = [rng.uniform(lo, hi, 50) for lo, hi in ((150, 400), (20, 60), (500, 3000), (8e3, 3e4), (1e5, 3e5))]
-    fresh = KR._rms.__wrapped__("exact", ("body_acc", "tyre_load_ratio"))  # miss: derived and stored
-    cached = KR._rms.__wrapped__("exact", ("body_acc", "tyre_load_ratio"))  # hit
+    KR._rms.__wrapped__("exact", outs)  # miss: derived and stored
+    cached = KR._rms.__wrapped__("exact", outs)  # hit: compiled from the stored text
     assert disk.STATS.hits == 1
-    np.testing.assert_array_equal(fresh(*p, 1e-3, 9.81), cached(*p, 1e-3, 9.81))
-    # independent: the symbolic variance substituted numerically, one design
-    v = DR.variance("body_acc").subs(
-        dict(
-            zip(
-                (*sp.symbols("m1 m2 cs k1 k2", positive=True), DR.q, DR.g),
-                [*(a[0] for a in p), 1e-3, 9.81],
-                strict=True,
-            )
-        )
+    # SymPy's own lambdify of the same expressions (its function object, its namespace)
+    ref = sp.lambdify(
+        KR._args(), [_cheapest(e) for e in KR._values("exact", outs)], modules="numpy", cse=True
     )
+    np.testing.assert_array_equal(cached(*p, 1e-3, 9.81), np.stack(ref(*p, 1e-3, 9.81), axis=-1))
+    # independent: the symbolic variance substituted numerically, one design
+    args = (*sp.symbols("m1 m2 cs k1 k2", positive=True), DR.q, DR.g)
+    v = DR.variance("body_acc").subs(dict(zip(args, [*(a[0] for a in p), 1e-3, 9.81], strict=True)))
     assert cached(*(a[0] for a in p), 1e-3, 9.81)[0] == pytest.approx(float(sp.sqrt(v)), rel=1e-12)
+
+
+def test_a_model_built_on_another_model_has_both_files_in_its_key():
+    from qcar_sym.models import get
+
+    names = {Path(f).name for f in disk.model_files(get("quarter-seat"))}
+    assert {"quarter_seat.py", "quarter.py"} <= names  # quarter_seat imports quarter's MODEL
+    assert "quarter_seat.py" not in {Path(f).name for f in disk.model_files(get("quarter"))}
 
 
 @pytest.mark.parametrize(
@@ -85,14 +92,16 @@ def test_the_library_kernels_from_the_cache_equal_the_freshly_derived_ones(cache
         lambda t: json.dumps([1, 2, 3]),
         lambda t: t.replace("sqrt", "sqrtx"),  # edited source: the digest no longer matches
         lambda t: json.dumps({**json.loads(t), "format": 0}),
+        lambda t: b"\xff\xfe garbage",  # not UTF-8
     ],
-    ids=["truncated", "garbage", "wrong-type", "edited", "old-format"],
+    ids=["truncated", "garbage", "wrong-type", "edited", "old-format", "binary"],
 )
 def test_a_corrupt_entry_is_detected_and_rebuilt(cache_dir, damage):
     calls = []
     K.compiled("test.pair", _spec(calls))
     path = _entry(cache_dir, "test.pair")
-    path.write_text(damage(path.read_text()))
+    bad = damage(path.read_text())
+    path.write_bytes(bad if isinstance(bad, bytes) else bad.encode())
     f, _ = K.compiled("test.pair", _spec(calls))
     assert calls == [1, 1] and disk.STATS.rebuilt == 1
     assert f(4.0, 1.0)[0] == pytest.approx(2.0 + 64.0)
@@ -150,8 +159,8 @@ def test_a_read_only_directory_still_works_and_leaves_no_temporary_file(cache_di
     assert f(1.0, 4.0)[1] == pytest.approx(4 * np.exp(-1.0))
 
 
-def _cli(args, env_dir):
-    env = {**os.environ, disk.ENV: str(env_dir), "PYTHONHASHSEED": "0"}
+def _cli(args, env_dir, seed="0"):
+    env = {**os.environ, disk.ENV: str(env_dir), "PYTHONHASHSEED": seed}
     return subprocess.run(
         [sys.executable, "-m", "qcar_sym", *args], capture_output=True, text=True, env=env, timeout=300
     )
@@ -159,7 +168,7 @@ def _cli(args, env_dir):
 
 def test_cached_and_derived_runs_print_the_same_digits_and_cache_info_clear(tmp_path):
     d = tmp_path / "c"
-    cold = _cli(["analyse", "--json"], d)
+    cold = _cli(["analyse", "--json"], d, seed="1")  # derived under another hash seed
     assert cold.returncode == 0, cold.stderr
     info = json.loads(_cli(["cache", "info", "--json"], d).stdout)
     assert info["directory"] == str(d) and info["entries"] == info["current"] > 5

@@ -149,3 +149,25 @@ def test_threaded_blocks_equal_one_thread_to_the_bit_and_find_a_bad_value_in_any
     bad[3][-1] = np.nan  # in the last block
     with pytest.raises(InputError, match="k1"):
         R.rms_batch(*bad, Q)
+
+
+def test_worker_threads_keep_the_callers_floating_point_error_handling():
+    P = random_designs(np.random.default_rng(10), 2 * R._BLOCK + 5)
+    P = (np.full_like(P[0], 1e300), *P[1:])  # m1: huge but finite, the kernel overflows
+    with np.errstate(all="raise"), pytest.raises(FloatingPointError):
+        R.rms_batch(*P, Q, outputs=["body_acc"])
+
+
+def test_a_forked_child_evaluates_after_the_parent_used_its_threads():
+    import multiprocessing as mp
+
+    P = random_designs(np.random.default_rng(11), 2 * R._BLOCK + 5)
+    want = R.rms_batch(*P, Q)  # the parent's pool now runs
+    with mp.get_context("fork").Pool(1) as pool:
+        got = pool.apply_async(R.rms_batch, (*P, Q)).get(timeout=60)
+    np.testing.assert_array_equal(got, want)
+
+
+def test_inputs_that_do_not_broadcast_are_an_input_error():
+    with pytest.raises(InputError, match="do not broadcast"):
+        R.rms_batch(np.ones(3) * 200, np.ones(4) * 30, 1500.0, 9000.0, 2e5, Q)

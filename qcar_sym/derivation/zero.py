@@ -2,8 +2,8 @@
 
 :func:`sympy.simplify` is slow and is mostly asked about differences that do *not*
 vanish.  :func:`is_zero` evaluates the expression at two fixed points of positive
-rationals with 40 significant digits: a value clearly away from zero (relative to the
-size of its terms) proves it non-zero.  Otherwise ``cancel`` (exact for rational
+rationals with 40 and 80 significant digits: a value that stays put proves it
+non-zero.  Otherwise ``cancel`` (exact for rational
 functions) and, last, ``simplify`` decide.  Derivatives and signals such as ``zk(t)``
 are probed as independent symbols.
 
@@ -30,23 +30,30 @@ _POINTS = (
 _DIGITS = 40
 
 
+def _value(e: sp.Expr, digits: int) -> complex:
+    return complex(e.evalf(digits))
+
+
 def _probe(expr: sp.Expr) -> bool | None:
-    """False if a probe proves ``expr`` non-zero, None if it cannot tell."""
+    """False if a probe proves ``expr`` non-zero, None if it cannot tell.
+
+    Non-zero is proved only by a value that is stable between 40 and 80 significant
+    digits: the round-off of an identically zero expression (``sin^2 + cos^2 - 1``, a
+    difference of logarithms) shrinks with the precision instead.
+    """
     jets = sorted(expr.atoms(sp.Derivative), key=sp.default_sort_key, reverse=True)
     jets += sorted(expr.atoms(AppliedUndef), key=sp.default_sort_key)
     e = expr.xreplace({j: sp.Dummy(f"j{i}", positive=True) for i, j in enumerate(jets)}) if jets else expr
     syms = sorted(e.free_symbols, key=sp.default_sort_key)
-    terms = sp.Add.make_args(e)
     for point in _POINTS:
         sub = {s: point[i % len(point)] + i // len(point) for i, s in enumerate(syms)}
+        at = e.xreplace(sub)
         try:
-            v = complex(e.xreplace(sub).evalf(_DIGITS))
-            scale = sum(abs(complex(t.xreplace(sub).evalf(_DIGITS))) for t in terms)
+            lo, hi = _value(at, _DIGITS), _value(at, 2 * _DIGITS)
         except (TypeError, ValueError, ZeroDivisionError):
             return None
-        if not (abs(v) == abs(v) and scale == scale) or scale == float("inf"):
-            return None
-        if abs(v) > 1e-25 * max(scale, 1e-300):
+        finite = all(abs(v) == abs(v) and abs(v) != float("inf") for v in (lo, hi))
+        if finite and abs(hi) > 0 and abs(lo - hi) <= 1e-20 * abs(hi):
             return False
     return None
 
