@@ -59,6 +59,8 @@ def test_three_pole_methods_agree(car):
     tol_poly = max(1e-9, 1e3 * eps * _root_condition(conv["f"], ref))
     g = modal.poles_by_generalised_eig(car)
     tol_pencil = max(1e-9, 10 * eps * _pencil_condition(g["A"], g["B"]))
+    # a car so ill-conditioned that its bound says little is not a test of the routes
+    assume(max(tol_poly, tol_pencil) <= 1e-6)
     assert _match(conv["poles"], ref) < tol_poly
     assert _match(modal.poles_by_residue(car)["poles"], ref) < tol_poly
     assert _match(g["poles"], ref) < tol_pencil

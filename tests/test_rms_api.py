@@ -64,9 +64,8 @@ def test_broadcast_shapes_and_scalars():
     for i in range(3):
         for j in range(5):
             car = QuarterCar(200.0, 33.0, float(cs[j]), 9000.0, 2e5)
-            assert out[i, j, 1] == pytest.approx(
-                by_hand("suspension_travel", *car.as_tuple(), q[i, 0]), rel=1e-13
-            )
+            for col, name in enumerate(("body_acc", "suspension_travel")):
+                assert out[i, j, col] == pytest.approx(by_hand(name, *car.as_tuple(), q[i, 0]), rel=1e-13)
     scalar = R.rms_batch(200.0, 33.0, 1600.0, 9000.0, 2e5, Q, outputs=["tyre_load_ratio"])
     assert scalar.shape == (1,)
     assert float(scalar[0]) == pytest.approx(R.rms(QuarterCar.paper(), Q)["tyre_load_ratio"], rel=1e-14)
