@@ -24,13 +24,18 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    # PAPER_K: the state-feedback gain of sec. 4 (N/m, N/m, N s/m, N s/m on zk, zp, zk',
-    # zp'), read from :mod:`qcar_sym.paper` when first asked for.
-    if name == "PAPER_K":
-        from . import paper
+def _paper_k() -> np.ndarray:
+    # the state-feedback gain of sec. 4 (N/m, N/m, N s/m, N s/m on zk, zp, zk', zp'),
+    # read from :mod:`qcar_sym.paper` (SymPy) only when asked for; a fresh array each time
+    from . import paper
 
-        return np.array([[float(k) for k in paper.SEC4_K]])
+    return np.array([[float(k) for k in paper.SEC4_K]])
+
+
+def __getattr__(name: str):
+    # PAPER_K (module attribute): :func:`_paper_k`
+    if name == "PAPER_K":
+        return _paper_k()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -73,7 +78,7 @@ def paper_lyapunov_check(car: QuarterCar) -> dict:
 
 def closed_loop_poles(car: QuarterCar, K: np.ndarray | None = None) -> np.ndarray:
     """Eigenvalues of ``A - B_fa K`` (state feedback through the actuator force; default K: sec. 4's)."""
-    K = __getattr__("PAPER_K") if K is None else K
+    K = _paper_k() if K is None else K
     A, B = linear.state_space(car)
     return linear.sort_poles(np.linalg.eigvals(A - B[:, [0]] @ np.atleast_2d(K)))
 

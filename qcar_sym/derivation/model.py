@@ -250,14 +250,15 @@ def _tf(name: str, key: str) -> tuple[sp.Poly, sp.Poly]:
     if inp not in m.input_names:
         raise UnknownName(f"unknown input {inp!r} of model {name!r}; known: {', '.join(m.input_names)}")
     Z, E = _laplace(name)
-    den = _charpoly(name).as_expr()
+    den_poly = _charpoly(name)  # the same Poly for every key (building it again costs seconds)
+    den = den_poly.as_expr()
     j = m.input_names.index(inp)
     qn = _adjugate(name) * E[:, j]  # q(s) det Z per unit input
     row = _output_rows(name)[out]
     nu = len(m.actuators)
     direct = row.Du[0, j] if j < nu else row.Dr[0, j - nu] + row.Drd[0, j - nu] * s
     num = ((row.Cq + row.Cv * s + row.Ca * s**2) * qn)[0] + direct * den
-    return sp.Poly(sp.expand(num), s), sp.Poly(den, s)
+    return sp.Poly(sp.expand(num), s), den_poly
 
 
 def transfer_function(model, key: str) -> tuple[sp.Poly, sp.Poly]:

@@ -6,7 +6,7 @@ returns float arrays of shape ``batch_shape + result_shape``.  One call on array
 of 10^6 designs gives the same numbers as 10^6 scalar calls.
 
 Kernels are built by :func:`compiled`: the generated source comes from the on-disk
-cache (:mod:`qcar_sym.kernels.cache`) when the deriving source is unchanged, and is
+cache (:mod:`qcar_sym.diskcache`) when the deriving source is unchanged, and is
 derived, lambdified and stored otherwise.  SymPy and the derivation are imported
 only on a cache miss.
 """
