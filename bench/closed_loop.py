@@ -2,11 +2,11 @@
 
 64 simulations (8 designs x 8 road seeds) of the quarter car with the fuzzy controller,
 10 s at 1 kHz on the ISO 8608 class C road (speed 20 m/s).  The reference, written here,
-is one numba function for the plant (``qcar_sym.simulate.discretise``: the exact
+is one numba function for the plant (``qcar_sym.simulation.simulate.discretise``: the exact
 ZOH/FOH step) and the FLC (the grid centroid of the paper's controller, 101 points),
 compiled before timing and run on the simulations one after another (each design's
 exact step and acceleration row computed once, inside the timing, as ours does).  Ours is
-:func:`qcar_sym.batch_simulate.simulate_batch` on the same 64 road records as one batch,
+:func:`qcar_sym.simulation.batch_simulate.simulate_batch` on the same 64 road records as one batch,
 as a sweep chunk runs them (default engine: numba), timed from the designs to the states
 and forces: linear models, sensors, discretisation, controller set-up and the loop.  The
 outputs (computed on access) and the metrics of a sweep row are timed separately (once:
@@ -30,12 +30,12 @@ from qcar_sym import (
     QuarterCar,  # noqa: E402
     kernels,  # noqa: E402
 )
-from qcar_sym.batch_simulate import simulate_batch  # noqa: E402
-from qcar_sym.flc import OUTPUT_LABELS, FuzzyController  # noqa: E402
-from qcar_sym.flc.rules import ACC_LABELS  # noqa: E402
-from qcar_sym.model_simulate import road_signals  # noqa: E402
-from qcar_sym.simulate import discretise  # noqa: E402
-from qcar_sym.vehicle import Vehicle  # noqa: E402
+from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController
+from qcar_sym.control.flc.rules import ACC_LABELS
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.simulation.batch_simulate import simulate_batch
+from qcar_sym.simulation.model_simulate import road_signals
+from qcar_sym.simulation.simulate import discretise
 
 FS, DURATION, ROAD = 1000.0, 10.0, "iso8608:C"
 rng = np.random.default_rng(12)

@@ -41,10 +41,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import best_times  # noqa: E402
 
 from qcar_sym import QuarterCar  # noqa: E402
-from qcar_sym.baselines import Fuzzy  # noqa: E402
-from qcar_sym.flc import OUTPUT_LABELS, FuzzyController  # noqa: E402
-from qcar_sym.road_inputs import road_profile  # noqa: E402
-from qcar_sym.simulate import simulate  # noqa: E402
+from qcar_sym.control.baselines import Fuzzy
+from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController
+from qcar_sym.road.profiles import road_profile
+from qcar_sym.simulation.simulate import simulate
 
 #: Largest |ours - CSS| accepted [N], a little above the measured 2.51 N (grid centroid)
 #: and 1.64 N (exact centroid) on these seeded inputs; CSS's refinement of the grid

@@ -25,7 +25,7 @@ from timing import best_times
 
 from qcar_sym import derivation as D
 from qcar_sym import kernels
-from qcar_sym.symbols import parameter_symbols
+from qcar_sym.models.symbols import parameter_symbols
 
 KEYS = D.TRANSFER_FUNCTIONS
 

@@ -6,7 +6,7 @@ designs (+/- 30 % around the defaults) at V = 20 m/s:
 
 * baseline: a Python loop per design with ``scipy.linalg.solve_continuous_lyapunov``,
   ``solve_sylvester`` and ``expm`` (matrices handed to it precomputed, a head start);
-* ours: :func:`qcar_sym.road_rms.rms_batch`, validation and matrix kernels included
+* ours: :func:`qcar_sym.analysis.road_rms.rms_batch`, validation and matrix kernels included
   (one batched ``numpy.linalg.eig``, the rest array arithmetic in the eigenbasis).
 
 Agreement is asserted (1e-8 relative) before the last line
@@ -20,9 +20,9 @@ import scipy.linalg as sla
 from timing import best_times
 
 from qcar_sym import models
+from qcar_sym.analysis.rms import GRAVITY
+from qcar_sym.analysis.road_rms import rms_batch
 from qcar_sym.kernels import model as KM
-from qcar_sym.rms import GRAVITY
-from qcar_sym.road_rms import rms_batch
 
 
 def setup(n, rng):

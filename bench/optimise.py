@@ -24,9 +24,10 @@ import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 from timing import best_times
 
-from qcar_sym import optimise as O
+from qcar_sym.analysis.rms import GRAVITY, rms_batch
 from qcar_sym.kernels.rms import rms as rms_kernel
-from qcar_sym.rms import GRAVITY, intensity, rms_batch
+from qcar_sym.paper import optimise as O
+from qcar_sym.paper import printed_rms as paper_rms
 
 
 def handwritten(m1, m2, cs, k1, k2, q, g):
@@ -107,7 +108,7 @@ def main():
         print(f"{label:24s} {nf:8d} {ng:10d} {t:9.4f} {obj:10.6f} {d:9.1e}")
     rng = np.random.default_rng(a.seed)
     P = [np.exp(rng.uniform(np.log(lo_), np.log(hi_), a.n)) for lo_, hi_ in zip(lo, hi, strict=True)]
-    q = intensity()
+    q = paper_rms.paper_intensity()
     k = rms_kernel("exact")
     np.testing.assert_allclose(k(*P, q, GRAVITY), handwritten(*P, q, GRAVITY), rtol=1e-12)
     tk, th = best_times([lambda: k(*P, q, GRAVITY), lambda: handwritten(*P, q, GRAVITY)], a.repeat)

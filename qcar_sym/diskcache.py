@@ -57,9 +57,9 @@ _PKG = Path(__file__).resolve().parent
 #: Files (relative to the package) whose source derives kernels; directories mean all
 #: their ``*.py``.  A model's own file is added to the key of its kernels.
 SOURCES = (
-    "symbols.py",
-    "names.py",
-    "paper_rms.py",
+    "models/symbols.py",
+    "models/quarter_names.py",
+    "paper/printed_rms.py",
     "derivation",
     "kernels",
     "models/__init__.py",
@@ -234,10 +234,29 @@ def info() -> CacheInfo:
     return CacheInfo(str(d), d.is_dir(), writable, len(files), current, size, key, tuple(sorted(names)))
 
 
-def _model_keys() -> set[str]:
-    """Today's keys of every registered model's kernels."""
-    from .models import get, names
+#: The model registry, ``(names, get)``, handed in by :mod:`qcar_sym.models` when it is
+#: imported (this ground-floor module imports no tier above it).
+_MODELS: list = []
 
+
+def register_models(names, get) -> None:
+    """Let the cache key a model's entries on its files: ``names()`` lists the model
+    names, ``get(name)`` returns a model (called by :mod:`qcar_sym.models`)."""
+    _MODELS[:] = [names, get]
+
+
+def _get_model(name):
+    if not _MODELS:
+        raise RuntimeError("no model registry: import qcar_sym.models first")
+    return _MODELS[1](name)
+
+
+def _model_keys() -> set[str]:
+    """Today's keys of every registered model's kernels (none before :mod:`qcar_sym.models`
+    is imported: callers of :func:`info` and :func:`prune` import it first)."""
+    if not _MODELS:
+        return set()
+    names, get = _MODELS
     return {source_key(model_files(get(n))) for n in names()}
 
 
@@ -373,9 +392,7 @@ def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = (
         def cached(*args, **kwargs):
             files = tuple(str(_PKG / s) for s in sources)
             if model_arg:
-                from .models import get
-
-                files += model_files(get(args[0]))
+                files += model_files(_get_model(args[0]))
             key = source_key(files)
             name = f"{label}{args!r}{sorted(kwargs.items())!r}"
             value = _load_pickle(name, key)

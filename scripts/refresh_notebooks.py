@@ -9,7 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from qcar_sym.notebooks import course_notebooks, refresh
+from qcar_sym.course.notebooks import course_notebooks, refresh
 
 root = Path(__file__).resolve().parent.parent
 paths = [Path(a) for a in sys.argv[1:]] or course_notebooks(root / "notebooks")

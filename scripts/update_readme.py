@@ -8,7 +8,7 @@ that the block equals what this script would write.
 from pathlib import Path
 
 from qcar_sym.io import write_text_atomic
-from qcar_sym.reproduction.report import errata_markdown, rows_in_paper_order, summary_line
+from qcar_sym.paper.reproduction.report import errata_markdown, rows_in_paper_order, summary_line
 
 START, END = "<!-- errata:start -->", "<!-- errata:end -->"
 

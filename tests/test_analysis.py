@@ -8,9 +8,12 @@ import sympy as sp
 from conftest import cars
 from hypothesis import assume, given
 
-from qcar_sym import QuarterCar, controllability, frequency, linear, modal, paper, sensitivity, stability
+from qcar_sym import QuarterCar
+from qcar_sym.analysis import controllability, frequency, linear, modal, sensitivity, stability
 from qcar_sym.derivation import analysis as X
-from qcar_sym.symbols import sym
+from qcar_sym.models.symbols import sym
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper import routes
 
 
 def _match(a, b):
@@ -133,7 +136,7 @@ def test_lyapunov_rejects_bad_q():
 
 
 def test_paper_lyapunov_c_is_a_plus_a_transpose_and_indefinite():
-    chk = stability.paper_lyapunov_check(QuarterCar.paper())
+    chk = routes.paper_lyapunov_check(QuarterCar.paper())
     A, _ = linear.state_space(QuarterCar.paper())
     assert chk["det"] == pytest.approx(7.0942e10, rel=1e-4)  # the printed "ans"
     assert chk["eigenvalues"].min() < 0 < chk["eigenvalues"].max()
@@ -141,9 +144,9 @@ def test_paper_lyapunov_c_is_a_plus_a_transpose_and_indefinite():
 
 
 def test_paper_state_feedback_poles():
-    p = stability.closed_loop_poles(QuarterCar.paper())
+    p = stability.closed_loop_poles(QuarterCar.paper(), routes.paper_k())
     A, B = linear.state_space(QuarterCar.paper())
-    ref = control.ss(A - B[:, [0]] @ stability.PAPER_K, B[:, [0]], np.eye(4), 0).poles()
+    ref = control.ss(A - B[:, [0]] @ routes.paper_k(), B[:, [0]], np.eye(4), 0).poles()
     assert _match(p, ref) < 1e-10
     np.testing.assert_allclose(sorted(p.real), [-24.3567, -24.3567, -3.8842, -3.8842], atol=1e-4)
 
@@ -202,7 +205,7 @@ def test_matlab_ssdata_reproduces_the_printout_entries_by_hand():
 
 @given(cars())
 def test_sensitivities_match_finite_differences(car):
-    from qcar_sym.symbols import PARAMETERS
+    from qcar_sym.models.symbols import PARAMETERS
 
     und = sensitivity.undamped_log_sensitivity(car)
     dam = sensitivity.damped_log_sensitivity(car)

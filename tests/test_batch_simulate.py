@@ -1,5 +1,5 @@
 """Batched closed loop (issue 12): each simulation of a batch equals the unbatched loop
-(model_simulate and, for the quarter car, qcar_sym.simulate), the numba engine equals
+(model_simulate and, for the quarter car, qcar_sym.simulation.simulate), the numba engine equals
 the NumPy engine, and numba / dask stay unimported where unused."""
 
 import subprocess
@@ -8,11 +8,11 @@ import sys
 import numpy as np
 import pytest
 
-from qcar_sym import simulate as S
-from qcar_sym.batch_simulate import simulate_batch, simulate_batch_roads
-from qcar_sym.model_simulate import simulate_model_road
-from qcar_sym.params import QuarterCar
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.simulation import simulate as S
+from qcar_sym.simulation.batch_simulate import simulate_batch, simulate_batch_roads
+from qcar_sym.simulation.model_simulate import simulate_model_road
 
 CONTROLLERS = ("passive", "skyhook", "lqr", "fuzzy")
 
@@ -52,7 +52,7 @@ def test_each_simulation_of_a_batch_is_the_unbatched_loop(model, controller):
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_quarter_batch_is_qcar_sym_simulate_and_its_summary(controller):
-    from qcar_sym.metrics import summary
+    from qcar_sym.analysis.metrics import summary
 
     cars = [QuarterCar.paper(), QuarterCar.paper().replace(cs=1100.0, k1=11000.0)]
     vehicles = [Vehicle.from_mapping("quarter", c.as_dict()) for c in cars]
@@ -109,9 +109,9 @@ def test_bad_inputs():
 def test_numba_and_dask_are_imported_only_where_used():
     code = (
         "import sys, numpy as np\n"
-        "import qcar_sym.cli, qcar_sym.sweep\n"
-        "from qcar_sym.batch_simulate import simulate_batch\n"
-        "from qcar_sym.vehicle import Vehicle\n"
+        "import qcar_sym.cli, qcar_sym.simulation.sweep\n"
+        "from qcar_sym.simulation.batch_simulate import simulate_batch\n"
+        "from qcar_sym.models.vehicle import Vehicle\n"
         "from qcar_sym.cli import build_parser\n"
         "build_parser()\n"
         "simulate_batch([Vehicle.default('quarter')], np.zeros((1, 50, 1)), 1000.0, 'fuzzy', engine='numpy')\n"
@@ -123,7 +123,7 @@ def test_numba_and_dask_are_imported_only_where_used():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-@pytest.mark.parametrize("module", ["qcar_sym.batch_simulate", "qcar_sym.sweep"])
+@pytest.mark.parametrize("module", ["qcar_sym.simulation.batch_simulate", "qcar_sym.simulation.sweep"])
 def test_doctests(module):
     import doctest
     import importlib

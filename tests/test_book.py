@@ -19,8 +19,8 @@ import nbformat
 import pytest
 from conftest import error_of
 
-from qcar_sym.book import NotebookFailed, build
-from qcar_sym.course import COURSE
+from qcar_sym.course.book import NotebookFailed, build
+from qcar_sym.course.toc import COURSE
 
 EXECUTED = "02-modes-and-poles.ipynb"  # small, with a figure
 ROOT = Path(__file__).resolve().parent.parent
@@ -192,7 +192,7 @@ def test_execute_takes_the_stem_too():
 
 
 def test_index_of_an_executed_book_says_so():
-    from qcar_sym.book import _index
+    from qcar_sym.course.book import _index
 
     pages = [(name, name.replace(".ipynb", ".html"), line) for name, line in COURSE]
     html = _index(pages, [])
@@ -230,7 +230,7 @@ def test_evidence_links_to_the_section_it_names_in_one_format(book):
 
 
 def test_evidence_link_formats():
-    from qcar_sym.book import evidence_link, section_anchors
+    from qcar_sym.course.book import evidence_link, section_anchors
 
     anchors = {"07-design-optimisation": section_anchors('<h2 id="5.-Tab.-3-beside-ours">5. Tab. 3</h2>')}
     a = evidence_link("notebooks/07-design-optimisation.ipynb section 5", anchors)

@@ -1,6 +1,6 @@
 """``check``: a formula of anyone's checked against the derivation (issue 10, item 6).
 
-``qcar_sym.check`` and ``qcar_sym.formula`` are imported when a test runs, not at
+``qcar_sym.check.engine`` and ``qcar_sym.formula.parser`` are imported when a test runs, not at
 collection: Hypothesis draws part of its examples from the numeric constants of the
 project modules already imported, so importing them at collection would change the
 examples of the property tests of every test file collected before this one.
@@ -21,11 +21,11 @@ from conftest import error_of
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from qcar_sym import paper
 from qcar_sym.cli import main
 from qcar_sym.derivation import transfer_function
-from qcar_sym.rms_compare import rational_dimension
-from qcar_sym.symbols import s, signal, sym, t
+from qcar_sym.models.symbols import s, signal, sym, t
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper.rms_compare import rational_dimension
 
 
 def _lazy(module, name):
@@ -36,12 +36,12 @@ def _lazy(module, name):
     return call
 
 
-check = _lazy("qcar_sym.check", "check")
-list_quantities = _lazy("qcar_sym.check", "list_quantities")
-name_table = _lazy("qcar_sym.check", "name_table")
-quantities = _lazy("qcar_sym.check", "quantities")
-parse = _lazy("qcar_sym.formula", "parse")
-check_dimensions = _lazy("qcar_sym.formula", "check_dimensions")
+check = _lazy("qcar_sym.check.engine", "check")
+list_quantities = _lazy("qcar_sym.check.engine", "list_quantities")
+name_table = _lazy("qcar_sym.check.engine", "name_table")
+quantities = _lazy("qcar_sym.check.engine", "quantities")
+parse = _lazy("qcar_sym.formula.parser", "parse")
+check_dimensions = _lazy("qcar_sym.formula.parser", "check_dimensions")
 
 ROOT = Path(__file__).resolve().parents[1]
 m1, m2, cs, k1, k2 = (sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
@@ -278,8 +278,8 @@ def test_quantity_dimensions_agree_with_rms_compare():
 
 def test_another_model_plugs_in():
     """A 1-DOF mass-spring-damper as a Model: quantities and check work unchanged."""
-    from qcar_sym.check import QUARTER, Model
-    from qcar_sym.formula import FormulaError
+    from qcar_sym.check.engine import QUARTER, Model
+    from qcar_sym.formula.parser import FormulaError
 
     zk = signal("zk")
     eom = (m1 * zk.diff(t, 2) + cs * zk.diff(t) + k1 * zk - signal("fa"),)
@@ -403,7 +403,7 @@ def test_user_text_never_reaches_eval_or_sympify(monkeypatch):
 
 
 def test_parser_modules_name_no_evaluator():
-    for path in ("qcar_sym/formula.py", "qcar_sym/check.py", "qcar_sym/cli/check.py"):
+    for path in ("qcar_sym/formula/parser.py", "qcar_sym/check/engine.py", "qcar_sym/cli/check.py"):
         tree = ast.parse((ROOT / path).read_text())
         called = {
             (n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", None))
@@ -411,7 +411,7 @@ def test_parser_modules_name_no_evaluator():
             if isinstance(n, ast.Call)
         }
         assert not called & {"eval", "exec", "parse_expr", "lambdify", "compile", "S"}, path
-        if path != "qcar_sym/check.py":
+        if path != "qcar_sym/check/engine.py":
             assert "sympify" not in called, path
 
 
@@ -493,7 +493,7 @@ def test_property_names_are_the_equation_names():
 
 @given(st.recursive(_LEAF, _extend, max_leaves=12))
 def test_parser_builds_what_sympy_builds(tree):
-    from qcar_sym.formula import FormulaError
+    from qcar_sym.formula.parser import FormulaError
 
     names = quantities()["eom.zk"].names
     direct = _direct(tree, {n: v.symbol for n, v in names.items()})
@@ -510,7 +510,7 @@ _PARAMS = ("m1", "m2", "cs", "k1", "k2")
 
 @given(st.lists(st.tuples(st.sampled_from(_PARAMS), st.integers(-3, 3)), min_size=1, max_size=5))
 def test_dimension_of_a_monomial_is_the_sum_of_its_factors(factors):
-    from qcar_sym.dimensions import DIMENSIONS
+    from qcar_sym.formula.dimensions import DIMENSIONS
 
     text = "*".join(f"{n}**({e})" for n, e in factors)
     expected = tuple(sum(e * DIMENSIONS[n][i] for n, e in factors) for i in range(3))
@@ -543,7 +543,7 @@ def test_main_cli_exit_codes_end_to_end():
 
 
 def test_check_works_on_every_symbolic_model_of_the_registry(capsys):
-    from qcar_sym.check import get_model, model_names
+    from qcar_sym.check.engine import get_model, model_names
 
     assert model_names() == ("quarter", "quarter-seat", "half")
     # the half car's pitch stiffness and a wheel equation, typed by hand (ISO pitch: front at zs - a theta)

@@ -106,7 +106,7 @@ print(json.dumps(seen))
 
 
 def test_check_model_choices_without_sympy_are_the_check_modules():
-    from qcar_sym.check import model_names
+    from qcar_sym.check.engine import model_names
     from qcar_sym.cli.check import _model_names
 
     assert _model_names() == model_names()

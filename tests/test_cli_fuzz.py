@@ -16,7 +16,7 @@ from conftest import error_of
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from qcar_sym.symbols import PARAMETERS
+from qcar_sym.models.symbols import PARAMETERS
 
 # capsys is read (and so reset) by every run: sharing it between examples is safe
 SUPPRESS = [HealthCheck.function_scoped_fixture, HealthCheck.too_slow, HealthCheck.filter_too_much]

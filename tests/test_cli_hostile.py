@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from conftest import error_of
 
-from qcar_sym import optimise as O
 from qcar_sym.errors import InputError
-from qcar_sym.symbols import PARAMETERS
+from qcar_sym.models.symbols import PARAMETERS
+from qcar_sym.paper import optimise as O
 
 
 def one_line(code, out, err, message, exit_code=2):
@@ -36,7 +36,7 @@ def test_input_error_is_a_value_error_raised_by_validation():
 
 def test_cli_does_not_disguise_a_bug_as_bad_input(monkeypatch, capsys):
     # a ValueError/KeyError that is not an InputError is a bug: it must propagate (traceback)
-    from qcar_sym import summary
+    from qcar_sym.analysis import summary
 
     def broken(car):
         raise KeyError("a bug")
@@ -128,7 +128,7 @@ def test_row02_unnormalised_objective_would_fail():
 
 
 def test_row03_params_file_size_cap(tmp_path, capsys):
-    from qcar_sym.params import MAX_FILE_BYTES
+    from qcar_sym.models.params import MAX_FILE_BYTES
 
     big = tmp_path / "big.json"
     with open(big, "wb") as fh:
@@ -276,9 +276,9 @@ def test_row09_huge_integer_in_params_file(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("target", "argv"),
     [
-        ("qcar_sym.simulate.simulate", ["simulate", "--road", "bump"]),
-        ("qcar_sym.reproduction.report.rows_in_paper_order", ["reproduce"]),
-        ("qcar_sym.optimise.sqp", ["optimise", "--method", "sqp"]),
+        ("qcar_sym.simulation.simulate.simulate", ["simulate", "--road", "bump"]),
+        ("qcar_sym.paper.reproduction.report.rows_in_paper_order", ["reproduce"]),
+        ("qcar_sym.paper.optimise.sqp", ["optimise", "--method", "sqp"]),
     ],
 )
 def test_row10_ctrl_c_is_one_line_exit_130(target, argv, monkeypatch, capsys, tmp_path):
@@ -379,7 +379,7 @@ def test_row11_unknown_names_list_the_allowed_ones(capsys):
 
 @pytest.mark.parametrize("cmd", ["report", "analyse", "simulate"])
 def test_row12_help_states_the_parameter_ranges(cmd, capsys):
-    from qcar_sym.params import range_text
+    from qcar_sym.models.params import range_text
 
     code, out, _ = error_of([cmd, "--help"], capsys)
     assert code == 0

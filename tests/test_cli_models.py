@@ -7,8 +7,8 @@ import pytest
 from conftest import error_of
 
 from qcar_sym import models
-from qcar_sym.lti import linear_model
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.analysis.lti import linear_model
+from qcar_sym.models.vehicle import Vehicle
 
 CONTRACT = {
     "parameters",

@@ -93,8 +93,8 @@ def test_bad_numbers_and_files_one_line(args, message, capsys, tmp_path, monkeyp
 
 
 def test_limits_are_stated_in_help(capsys):
+    from qcar_sym.analysis.metrics import WK
     from qcar_sym.cli.simulate import MAX_SAMPLES, MIN_FS
-    from qcar_sym.metrics import WK
 
     assert MIN_FS == 2 * WK["f2"]
     with pytest.raises(SystemExit):
@@ -168,7 +168,7 @@ def test_plot_puts_body_acceleration_on_its_own_labelled_axis():
 
     from qcar_sym import QuarterCar
     from qcar_sym.cli.simulate import _figure
-    from qcar_sym.simulate import simulate_road
+    from qcar_sym.simulation.simulate import simulate_road
 
     r = simulate_road(QuarterCar.paper(), "iso8608:C", "passive", duration=1.0, seed=1)
     fig = _figure(r)

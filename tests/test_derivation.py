@@ -3,8 +3,8 @@
 import sympy as sp
 
 from qcar_sym import derivation as D
-from qcar_sym import paper
-from qcar_sym.symbols import s, signal, sym, t
+from qcar_sym.models.symbols import s, signal, sym, t
+from qcar_sym.paper import printed as paper
 
 
 def zero(e):
@@ -86,7 +86,7 @@ def test_characteristic_polynomial_is_m1_m2_det_sI_minus_A():
 
 
 def test_sec6_matlab_numerator_is_dimensionally_wrong():
-    from qcar_sym.dimensions import term_dimensions
+    from qcar_sym.formula.dimensions import term_dimensions
 
     m1, m2, cs, k1, k2 = (sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
     num, den = D.transfer_function("zk/zr")

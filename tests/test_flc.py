@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from qcar_sym.flc import MISSING, PAPER_RULES, FuzzyController, rule_table, trimf, uniform_partition
-from qcar_sym.flc.rules import mirror
+from qcar_sym.control.flc import MISSING, PAPER_RULES, FuzzyController, rule_table, trimf, uniform_partition
+from qcar_sym.control.flc.rules import mirror
 
 C = FuzzyController()
 finite = st.floats(-50, 50, allow_nan=False, allow_infinity=False)

@@ -13,7 +13,7 @@ import pytest
 import skfuzzy
 from skfuzzy import control as ctrl
 
-from qcar_sym.flc import OUTPUT_LABELS, FuzzyController
+from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController
 
 N_PLAIN = 10_000
 N_CSS = 300

@@ -6,8 +6,9 @@ import pytest
 from conftest import cars, random_designs
 from hypothesis import given
 
-from qcar_sym import QuarterCar, kernels, linear
+from qcar_sym import QuarterCar, kernels
 from qcar_sym import derivation as D
+from qcar_sym.analysis import linear
 
 M1, M2, CS, K1, K2 = 200.0, 33.0, 1600.0, 9000.0, 200000.0
 

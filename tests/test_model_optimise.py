@@ -4,18 +4,20 @@ own SQP (exact symbolic gradients) and a seeded GA."""
 import numpy as np
 import pytest
 
-from qcar_sym import optimise as QO
-from qcar_sym import rms as QR
-from qcar_sym.model_optimise import optimise_model
-from qcar_sym.road_rms import rms
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.analysis.road_rms import rms
+from qcar_sym.design.model_optimise import optimise_model
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.paper import optimise as QO
+from qcar_sym.paper import printed_rms as paper_rms
 
 LIMITS = {"tyre_load_ratio": QO.LIMITS["a"], "suspension_travel": QO.LIMITS["b"]}
 
 
 def test_quarter_model_finds_the_eq33_optimum_of_the_symbolic_sqp():
     old = QO.sqp(QO.Problem())
-    new = optimise_model(Vehicle.default("quarter"), QO.BOUNDS, limits=LIMITS, q=QR.intensity(), speed=40.0)
+    new = optimise_model(
+        Vehicle.default("quarter"), QO.BOUNDS, limits=LIMITS, q=paper_rms.paper_intensity(), speed=40.0
+    )
     assert new.success and new.feasible
     assert new.objective_value == pytest.approx(old.objective, rel=1e-9)
     for k, v in old.x.items():
@@ -24,10 +26,14 @@ def test_quarter_model_finds_the_eq33_optimum_of_the_symbolic_sqp():
 
 
 def test_the_optimum_does_not_depend_on_the_road_intensity_until_a_limit_binds():
-    a = optimise_model(Vehicle.default("quarter"), QO.BOUNDS, limits=LIMITS, q=QR.intensity(), speed=40.0)
+    a = optimise_model(
+        Vehicle.default("quarter"), QO.BOUNDS, limits=LIMITS, q=paper_rms.paper_intensity(), speed=40.0
+    )
     b = optimise_model(Vehicle.default("quarter"), QO.BOUNDS, limits=LIMITS, q=1e-12, speed=40.0)
     assert a.parameters == pytest.approx(b.parameters, rel=1e-9)
-    assert b.objective_value == pytest.approx(a.objective_value * np.sqrt(1e-12 / QR.intensity()), rel=1e-9)
+    assert b.objective_value == pytest.approx(
+        a.objective_value * np.sqrt(1e-12 / paper_rms.paper_intensity()), rel=1e-9
+    )
 
 
 def test_half_car_constrained_optimum_is_feasible_and_no_sampled_feasible_design_beats_it():
@@ -40,7 +46,7 @@ def test_half_car_constrained_optimum_is_feasible_and_no_sampled_feasible_design
     assert check["body_acc"].value == pytest.approx(r.objective_value, rel=1e-9)
     assert check["suspension_travel_front"].value <= 0.006 * (1 + 1e-6)
     rng = np.random.default_rng(5)
-    from qcar_sym.road_rms import rms_batch
+    from qcar_sym.analysis.road_rms import rms_batch
 
     n = 4000
     params = {k: rng.uniform(lo, hi, n) for k, (lo, hi) in vary.items()}

@@ -1,17 +1,18 @@
 """Sensitivities of any model (issue 9): the quarter model against the symbolic
-sensitivities of qcar_sym.sensitivity and qcar_sym.derivation.rms; scaling laws for all."""
+sensitivities of qcar_sym.analysis.sensitivity and qcar_sym.derivation.rms; scaling laws for all."""
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from qcar_sym import models, sensitivity
+from qcar_sym import models
+from qcar_sym.analysis import sensitivity
+from qcar_sym.analysis.model_sensitivity import log_sensitivities
+from qcar_sym.analysis.rms import GRAVITY
 from qcar_sym.derivation import rms as DR
-from qcar_sym.model_sensitivity import log_sensitivities
-from qcar_sym.params import QuarterCar
-from qcar_sym.rms import GRAVITY
-from qcar_sym.symbols import parameter_symbols, sym
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.symbols import parameter_symbols, sym
+from qcar_sym.models.vehicle import Vehicle
 
 
 def test_quarter_model_matches_the_symbolic_sensitivities():

@@ -1,13 +1,13 @@
-"""Closed loop of any model (issue 9): the quarter model reproduces qcar_sym.simulate,
+"""Closed loop of any model (issue 9): the quarter model reproduces qcar_sym.simulation.simulate,
 delays and tracks behave, the full car on one track is the half car of axle sums."""
 
 import numpy as np
 import pytest
 
-from qcar_sym import simulate as S
-from qcar_sym.model_simulate import road_signals, simulate_model, simulate_model_road
-from qcar_sym.params import QuarterCar
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.simulation import simulate as S
+from qcar_sym.simulation.model_simulate import road_signals, simulate_model, simulate_model_road
 
 
 @pytest.mark.parametrize("controller", ["passive", "skyhook", "lqr", "fuzzy"])

@@ -9,11 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from qcar_sym import derivation as D
-from qcar_sym import linear, models
+from qcar_sym import models
+from qcar_sym.analysis import linear
+from qcar_sym.analysis.lti import linear_model
 from qcar_sym.derivation import model as DM
-from qcar_sym.lti import linear_model
-from qcar_sym.params import QuarterCar
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.vehicle import Vehicle
 
 BUS = {"m1": 2500.0, "m2": 320.0, "k1": 80000.0, "k2": 500000.0, "cs": 350.0, "ct": 15020.0}
 
@@ -42,7 +43,7 @@ def test_half_car_contract_names_and_basis():
 
 
 def test_quarter_defaults_are_tab1_with_no_tyre_damping():
-    from qcar_sym.paper import TAB1
+    from qcar_sym.paper.printed import TAB1
 
     d = models.get("quarter").defaults
     assert {k: d[k] for k in TAB1} == TAB1 and d["ct"] == 0.0

@@ -5,7 +5,7 @@ numbers are not checked) must be, to the digits it is written with, one of
 
 * a number in the notebook's stored outputs (either sign; ``12.5 %`` may match ``0.125``),
 * a numeric literal of the notebook's own code cells (an input the reader can see), or
-* a value the paper prints (:mod:`qcar_sym.paper`, :mod:`qcar_sym.paper_rms`): prose that
+* a value the paper prints (:mod:`qcar_sym.paper.printed`, :mod:`qcar_sym.paper.printed_rms`): prose that
   quotes the paper quotes data.
 
 So a sentence typed by hand that disagrees with the cell below it (notebook 02 once said
@@ -34,7 +34,8 @@ KNOWN = {
 
 
 def _paper_values() -> list[float]:
-    from qcar_sym import paper, paper_rms
+    from qcar_sym.paper import printed as paper
+    from qcar_sym.paper import printed_rms as paper_rms
 
     out = []
 

@@ -8,8 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from qcar_sym import optimise as O
 from qcar_sym.cli import main
+from qcar_sym.paper import optimise as O
 
 
 @pytest.fixture(scope="module")

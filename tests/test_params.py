@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from qcar_sym import QuarterCar
-from qcar_sym.params import check_arrays
+from qcar_sym.models.params import check_arrays
 
 
 def test_paper_values_are_tab1():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from qcar_sym import optimise as O
-from qcar_sym import pareto as P
-from qcar_sym.rms import rms_batch
+from qcar_sym.analysis.rms import rms_batch
+from qcar_sym.paper import optimise as O
+from qcar_sym.paper import pareto as P
 
 COLS = [0, 2, 1]  # rms_batch order (acc, travel, tyre) -> OBJECTIVES order (acc, tyre, travel)
 

@@ -70,7 +70,7 @@ def test_notebooks_are_numbered_executed_and_open_with_objectives():
 
 
 def test_course_table_names_exactly_the_notebooks():
-    from qcar_sym.course import COURSE
+    from qcar_sym.course.toc import COURSE
 
     on_disk = sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb"))
     assert [name for name, _ in COURSE] == on_disk

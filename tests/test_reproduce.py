@@ -5,8 +5,13 @@ import json
 import pytest
 
 from qcar_sym.cli import main
-from qcar_sym.reproduction import FIELDS, STATUSES
-from qcar_sym.reproduction.report import errata_markdown, paper_position, rows_in_paper_order, summary_line
+from qcar_sym.paper.reproduction import FIELDS, STATUSES
+from qcar_sym.paper.reproduction.report import (
+    errata_markdown,
+    paper_position,
+    rows_in_paper_order,
+    summary_line,
+)
 
 
 @pytest.fixture(scope="module")

@@ -8,8 +8,8 @@ unit of the paper's last printed digit), so the asserts fail if either side chan
 import numpy as np
 import pytest
 
-from qcar_sym import paper
-from qcar_sym.reproduction import FIELDS, STATUSES, analysis, as_printed, equations, within_printed
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper.reproduction import FIELDS, STATUSES, analysis, as_printed, equations, within_printed
 
 M = np.diag([200.0, 33.0])
 K = np.array([[9000.0, -9000.0], [-9000.0, 209000.0]])

@@ -1,16 +1,16 @@
 """Rows of sec. 2, 5, 6 (printed equations): statuses recomputed with equations typed by hand.
 
 Newton's law on the two free bodies is typed here in SymPy (not taken from
-:mod:`qcar_sym.derivation`); each printed equation of :mod:`qcar_sym.paper` is compared
+:mod:`qcar_sym.derivation`); each printed equation of :mod:`qcar_sym.paper.printed` is compared
 with it, and the row's status must follow from that comparison.
 """
 
 import pytest
 import sympy as sp
 
-from qcar_sym import paper
-from qcar_sym.reproduction import equations
-from qcar_sym.symbols import signal, sym, t
+from qcar_sym.models.symbols import signal, sym, t
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper.reproduction import equations
 
 m1, m2, cs, k1, k2 = (sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
 zk, zp, zr, fa = (signal(n) for n in ("zk", "zp", "zr", "fa"))

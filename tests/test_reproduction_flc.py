@@ -2,7 +2,7 @@
 
 The independent route: the 2-DOF model typed by hand from the free-body equations, its
 exact zero-order-hold discretisation for the force and first-order hold for the road built
-here with ``scipy.linalg.expm`` (not :mod:`qcar_sym.simulate`), the bump typed by hand, and
+here with ``scipy.linalg.expm`` (not :mod:`qcar_sym.simulation.simulate`), the bump typed by hand, and
 an explicit loop calling the controller.  Passive RMS/peak also by ``scipy.signal.lsim``.
 """
 
@@ -11,10 +11,10 @@ import pytest
 from scipy.linalg import expm
 from scipy.signal import lsim
 
-from qcar_sym.flc import FuzzyController, rule_table
-from qcar_sym.params import QuarterCar
-from qcar_sym.reproduction import FIELDS, STATUSES
-from qcar_sym.reproduction import flc as R
+from qcar_sym.control.flc import FuzzyController, rule_table
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.paper.reproduction import FIELDS, STATUSES
+from qcar_sym.paper.reproduction import flc as R
 
 FS = 1000.0
 

@@ -17,8 +17,8 @@ import sympy as sp
 from scipy.integrate import quad
 from scipy.optimize import minimize, minimize_scalar
 
-from qcar_sym.reproduction import FIELDS, STATUSES
-from qcar_sym.reproduction import rms as rep
+from qcar_sym.paper.reproduction import FIELDS, STATUSES
+from qcar_sym.paper.reproduction import rms as rep
 
 R, V, G, N0 = 6.5e-6, 40.0, 9.81, 0.1
 Q = math.pi * R * V

@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from qcar_sym import paper, paper_rms
-from qcar_sym.reproduction import (
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper import printed_rms as paper_rms
+from qcar_sym.paper.reproduction import (
     FIELDS,
     KINDS,
     STATUSES,

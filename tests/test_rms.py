@@ -10,13 +10,16 @@ from conftest import cars, random_designs
 from hypothesis import given, settings
 from scipy.integrate import quad
 
-from qcar_sym import QuarterCar, linear, paper_rms, road
-from qcar_sym import rms as R
+from qcar_sym import QuarterCar
+from qcar_sym.analysis import linear
+from qcar_sym.analysis import rms as R
 from qcar_sym.derivation import rms as DR
-from qcar_sym.dimensions import is_homogeneous
+from qcar_sym.formula.dimensions import is_homogeneous
 from qcar_sym.kernels.rms import rms_and_gradient
-from qcar_sym.rms_compare import compare, rational_dimension
-from qcar_sym.symbols import parameter_symbols
+from qcar_sym.models.symbols import parameter_symbols
+from qcar_sym.paper import printed_rms as paper_rms
+from qcar_sym.paper.rms_compare import compare, rational_dimension
+from qcar_sym.road import psd as road
 
 m1, m2, cs, k1, k2 = parameter_symbols()
 Q = math.pi * 6.5e-6 * 40.0
@@ -138,7 +141,7 @@ def test_million_designs_in_one_call_equal_single_calls():
             "cs = 0 is out of range: an RMS needs damping",
         ),
         (lambda: R.rms_by_quadrature(QuarterCar.paper().replace(cs=0.0), Q), "cs = 0 is out of range"),
-        (lambda: R.intensity(speed=-3.0), "speed = -3.0 is out of range"),
+        (lambda: R.intensity(speed=-3.0, road_coefficient=6.5e-6), "speed = -3.0 is out of range"),
         (lambda: R.intensity(speed=40, road_coefficient=float("nan")), "road coefficient R = nan"),
         (lambda: R.rms_batch(200, 33, 1600, 9000, 2e5, 0.0), "q = pi R V must be > 0"),
         (lambda: R.rms_batch(200, float("nan"), 1600, 9000, 2e5, Q), "m2 = nan is out of range"),

@@ -9,7 +9,7 @@ from conftest import cars, random_designs
 from hypothesis import given, settings
 
 from qcar_sym import QuarterCar
-from qcar_sym import rms as R
+from qcar_sym.analysis import rms as R
 from qcar_sym.errors import InputError
 
 Q = math.pi * 6.5e-6 * 40.0

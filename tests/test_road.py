@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from qcar_sym import road
+from qcar_sym.paper import printed_rms as paper_rms
+from qcar_sym.road import psd as road
 
 
 def test_iso8608_classes_are_geometric_means_factor_four_apart():
@@ -55,7 +56,7 @@ def test_velocity_is_white_with_the_stated_intensity():
     assert math.pi * r * v == pytest.approx(q)
     assert road.gq_from_coefficient(r) == pytest.approx(gq)
     # the paper's R = 6.5e-6 m is Gq(n0) = 6.5e-6 / (2 pi 0.01) = 1.0345e-4 m^3
-    assert road.gq_from_coefficient(road.PAPER_R) == pytest.approx(1.0345e-4, rel=1e-4)
+    assert road.gq_from_coefficient(paper_rms.PAPER_R) == pytest.approx(1.0345e-4, rel=1e-4)
 
 
 def test_profile_variance_is_the_integral_of_the_psd():

@@ -7,10 +7,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from qcar_sym import models
-from qcar_sym import rms as QR
-from qcar_sym import road_rms as RR
-from qcar_sym.params import QuarterCar
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.analysis import rms as QR
+from qcar_sym.analysis import road_rms as RR
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.vehicle import Vehicle
 
 Q = 8.0e-4  # m^2/s
 

@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from qcar_sym import QuarterCar, linear
-from qcar_sym.baselines import LQR, make_controller, relative_model
-from qcar_sym.metrics import comfort_class, summary, wk_filter, wk_response, wk_weighted
-from qcar_sym.road_inputs import bump, road_profile
-from qcar_sym.simulate import simulate, simulate_road
+from qcar_sym import QuarterCar
+from qcar_sym.analysis import linear
+from qcar_sym.analysis.metrics import comfort_class, summary, wk_filter, wk_response, wk_weighted
+from qcar_sym.control.baselines import LQR, make_controller, relative_model
+from qcar_sym.road.profiles import bump, road_profile
+from qcar_sym.simulation.simulate import simulate, simulate_road
 
 CAR = QuarterCar.paper()
 

@@ -8,11 +8,11 @@ import os
 import numpy as np
 import pytest
 
-from qcar_sym import sweep as SW
 from qcar_sym.cli import main
-from qcar_sym.model_simulate import simulate_model_road
-from qcar_sym.sweep import design_points, sweep
-from qcar_sym.vehicle import Vehicle
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.simulation import sweep as SW
+from qcar_sym.simulation.model_simulate import simulate_model_road
+from qcar_sym.simulation.sweep import design_points, sweep
 
 SHORT = ["--duration", "1", "--road", "iso8608:C"]
 

@@ -1,7 +1,7 @@
 import pytest
 import sympy as sp
 
-from qcar_sym import symbols as S
+from qcar_sym.models import symbols as S
 
 
 def test_table_has_every_paper_symbol_with_unit_and_latex():

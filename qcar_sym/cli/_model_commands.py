@@ -70,14 +70,14 @@ def add_optimise_options(p: argparse.ArgumentParser) -> None:
 
 def _paper_quarter_problem():
     """The eq. 33 box and limits of the paper for ``--model quarter`` without ``--vary``."""
-    from ..optimise import BOUNDS, LIMITS
+    from qcar_sym.paper.optimise import BOUNDS, LIMITS
 
     return dict(BOUNDS), {"tyre_load_ratio": LIMITS["a"], "suspension_travel": LIMITS["b"]}
 
 
 def run_optimise(args, q: float) -> int:
     """The generic ``optimise`` (exit 1 when no feasible design is found)."""
-    from ..model_optimise import optimise_model
+    from qcar_sym.design.model_optimise import optimise_model
 
     if args.objective != "exact" or args.constraints != "exact":
         raise InputError("--objective/--constraints paper apply to the paper's quarter car without --model")
@@ -156,7 +156,7 @@ def run_simulate(args) -> int:
     """The generic ``simulate``: ``metrics`` are ``<output>_rms``/``_peak`` of every output and each force."""
     import numpy as np
 
-    from ..model_simulate import simulate_model_road
+    from qcar_sym.simulation.model_simulate import simulate_model_road
 
     vehicle = vehicle_from_args(args)
     resp = simulate_model_road(

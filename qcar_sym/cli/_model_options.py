@@ -84,9 +84,10 @@ def uses_model_path(args) -> bool:
 
 
 def vehicle_from_args(args):
-    """The :class:`~qcar_sym.vehicle.Vehicle` the flags describe (validated, one-line errors)."""
+    """The :class:`~qcar_sym.models.vehicle.Vehicle` the flags describe (validated, one-line errors)."""
+    from qcar_sym.models.vehicle import Vehicle
+
     from ..models import get
-    from ..vehicle import Vehicle
 
     model = get(args.model or "quarter")
     base = Vehicle.default(model)

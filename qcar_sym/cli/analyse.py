@@ -21,8 +21,9 @@ ORDER = 20
 
 
 def _road(args) -> dict:
-    from .. import road
-    from ..rms import intensity
+    from qcar_sym.analysis.rms import intensity
+    from qcar_sym.paper import printed_rms as paper_rms
+    from qcar_sym.road import psd as road
 
     if args.road is not None and args.road_coefficient is not None:
         raise InputError("give either --road or --road-coefficient, not both")
@@ -30,7 +31,7 @@ def _road(args) -> dict:
         gq = road.parse_road(args.road)
         q = intensity(args.speed, gq_n0=gq)
         return {"q_m2_s": q, "speed_m_s": args.speed, "road": args.road, "gq_n0_m3": gq}
-    r = road.PAPER_R if args.road_coefficient is None else args.road_coefficient
+    r = paper_rms.PAPER_R if args.road_coefficient is None else args.road_coefficient
     q = intensity(args.speed, road_coefficient=r)
     return {
         "q_m2_s": q,
@@ -44,14 +45,14 @@ def _run_model(args) -> int:
     """Any model (``--model``, ``--param``, ``--ct``): the generic analysis."""
     road_info = _road(args)  # the flags first, then the model
     vehicle = vehicle_from_args(args)
-    from ..model_summary import analyse_model
+    from qcar_sym.analysis.model_summary import analyse_model
 
     out = analyse_model(vehicle, road_info["q_m2_s"], args.speed, args.tracks)
     if out["rms"] is None and (args.road is not None or args.road_coefficient is not None):
         raise InputError("the car has no stationary RMS (zero damping): an RMS needs damping > 0")
     if out["rms"] is not None and vehicle.model.name == "quarter" and vehicle.as_dict()["ct"] == 0:
-        from ..params import QuarterCar
-        from ..rms import rms_json
+        from qcar_sym.analysis.rms import rms_json
+        from qcar_sym.models.params import QuarterCar
 
         # the paper's car: its symbolic closed-form RMS (the same numbers as without --model)
         # and the printed eq. 29-31 beside it
@@ -86,8 +87,8 @@ def run(args) -> int:
         return _run_model(args)
     road_info = _road(args)  # validates --road, --road-coefficient and --speed in both modes
     car = car_from_args(args)
-    from ..rms import rms_json
-    from ..summary import analyse
+    from qcar_sym.analysis.rms import rms_json
+    from qcar_sym.analysis.summary import analyse
 
     asked = args.road is not None or args.road_coefficient is not None
     if car.cs > 0:

@@ -17,7 +17,7 @@ def _notebook_name(text: str) -> str:
     """``--execute``: a course notebook, as its file name or its stem (``02-modes-and-poles``)."""
     import argparse
 
-    from ..course import COURSE
+    from qcar_sym.course.toc import COURSE
 
     names = [name for name, _ in COURSE]
     key = text.strip()
@@ -33,7 +33,7 @@ def run(args) -> int:
     import sys
     from pathlib import Path
 
-    from ..book import NotebookFailed, build
+    from qcar_sym.course.book import NotebookFailed, build
 
     if args.execute and not args.stored:
         raise InputError("--execute applies with --stored only (without --stored every notebook is executed)")

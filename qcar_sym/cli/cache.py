@@ -14,6 +14,7 @@ ORDER = 95
 
 def run(args) -> int:
     from .. import diskcache as disk
+    from .. import models  # noqa: F401 (registers the models whose entries are current)
 
     if args.action == "prune":
         n = disk.prune()

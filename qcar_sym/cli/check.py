@@ -27,7 +27,7 @@ example: python -m qcar_sym check --list
 
 
 def _list_text(model) -> str:
-    from ..check import KINDS, list_quantities
+    from qcar_sym.check.engine import KINDS, list_quantities
 
     rows = list_quantities(model)
     lines = [f"quantities of model {model.name!r}: {model.description}"]
@@ -53,7 +53,7 @@ def _list_text(model) -> str:
 
 
 def run(args) -> int:
-    from ..check import check, get_model, list_quantities, verdict_text
+    from qcar_sym.check.engine import check, get_model, list_quantities, verdict_text
 
     model = get_model(args.model)
     if args.list:
@@ -74,7 +74,7 @@ def run(args) -> int:
 
 
 def _model_names() -> tuple[str, ...]:
-    """:func:`qcar_sym.check.model_names` without importing SymPy (every command builds this
+    """:func:`qcar_sym.check.engine.model_names` without importing SymPy (every command builds this
     parser; ``tests/test_cli.py`` checks that the two agree)."""
     from ..models import get, names
 

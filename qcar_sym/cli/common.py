@@ -7,9 +7,10 @@ import contextlib
 import math
 import sys
 
+from qcar_sym.models.params import QuarterCar, check_parameter, range_text
+from qcar_sym.models.symbols import PARAMETERS, info
+
 from ..errors import InputError
-from ..params import QuarterCar, check_parameter, range_text
-from ..symbols import PARAMETERS, info
 
 __all__ = [
     "MAX_SEED",
@@ -203,7 +204,7 @@ def parameter_type(name: str, check=check_parameter):
     """argparse type of the flag ``--NAME`` of a model parameter.
 
     ``check(name, value) -> float`` validates (raising :class:`InputError`); default the
-    quarter car's ranges (:func:`qcar_sym.params.check_parameter`).
+    quarter car's ranges (:func:`qcar_sym.models.params.check_parameter`).
     """
 
     def parse(text: str) -> float:
@@ -290,7 +291,7 @@ def check_evaluable(car: QuarterCar) -> None:
     controllability matrix) are not finite in floating point (``--m1 1e-300``, ``--k2 1e300``)."""
     import numpy as np
 
-    from .. import linear
+    from qcar_sym.analysis import linear
 
     try:
         with np.errstate(all="ignore"):

@@ -8,7 +8,8 @@ ORDER = 15
 
 
 def run(args) -> int:
-    from ..model_summary import parameter_table
+    from qcar_sym.analysis.model_summary import parameter_table
+
     from ..models import get, names
 
     if args.name is None:

@@ -31,7 +31,7 @@ GENERATIONS_RANGE = (1, 1000)
 def run(args) -> int:
     import math
 
-    from ..rms import intensity
+    from qcar_sym.analysis.rms import intensity
 
     q = intensity(args.speed, road_coefficient=args.road_coefficient)  # pi R V
     if not (math.isfinite(q) and q > 0):
@@ -43,7 +43,7 @@ def run(args) -> int:
         return run_optimise(args, q)
     if args.method == "sqp" and args.seed is not None:  # before the problem is built
         raise InputError("--seed applies to --method ga only (SQP is deterministic)")
-    from ..optimise import Problem, ga, sqp
+    from qcar_sym.paper.optimise import Problem, ga, sqp
 
     problem = Problem(objective=args.objective, constraints=args.constraints, q=q)
     if args.method == "sqp":

@@ -8,7 +8,7 @@ ORDER = 10
 
 
 def run(args) -> int:
-    from ..summary import analyse, report_text
+    from qcar_sym.analysis.summary import analyse, report_text
 
     car = car_from_args(args)
     with model_range(car, "the report is"):

@@ -13,7 +13,7 @@ ORDER = 5
 def run(args) -> int:
     from pathlib import Path
 
-    from ..reproduction.report import rows_in_paper_order, table_text, write
+    from qcar_sym.paper.reproduction.report import rows_in_paper_order, table_text, write
 
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")

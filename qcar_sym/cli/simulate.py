@@ -112,8 +112,8 @@ def _check_road_content(spec: str, zr, duration: float, fs: float, speed: float)
     """Refuse a window in which the road never leaves zr = 0 (every metric would be 0)."""
     import numpy as np
 
-    from ..road import ISO8608_BAND
-    from ..road_inputs import BUMP, STEP
+    from qcar_sym.road.profiles import BUMP, STEP
+    from qcar_sym.road.psd import ISO8608_BAND
 
     peak = float(np.max(np.abs(zr)))
     if peak > FLAT_ROAD:
@@ -144,10 +144,10 @@ def run(args) -> int:
     _check_args(args)  # flags first: an error costs no import and no work
     if uses_model_path(args):
         return run_simulate(args)
-    from ..baselines import CONTROLLERS, make_controller
-    from ..metrics import summary
-    from ..road_inputs import road_profile
-    from ..simulate import simulate
+    from qcar_sym.analysis.metrics import summary
+    from qcar_sym.control.baselines import CONTROLLERS, make_controller
+    from qcar_sym.road.profiles import road_profile
+    from qcar_sym.simulation.simulate import simulate
 
     if args.controller not in CONTROLLERS:
         raise InputError(

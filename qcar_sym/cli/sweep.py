@@ -58,9 +58,10 @@ def _check_args(args) -> None:
 
 def run(args) -> int:
     _check_args(args)  # flags first: an error costs no import and no work
-    from ..baselines import CONTROLLERS
+    from qcar_sym.control.baselines import CONTROLLERS
+    from qcar_sym.simulation.sweep import sweep
+
     from ..models import get
-    from ..sweep import sweep
 
     if args.controller not in CONTROLLERS:
         raise InputError(

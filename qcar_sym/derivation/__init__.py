@@ -15,9 +15,10 @@ from functools import cache
 
 import sympy as sp
 
+from qcar_sym.models.quarter_names import COORDINATES, INPUTS, OUTPUTS, STATES, TRANSFER_FUNCTIONS
+from qcar_sym.models.symbols import s, signal, sym, t
+
 from ..diskcache import persistent
-from ..names import COORDINATES, INPUTS, OUTPUTS, STATES, TRANSFER_FUNCTIONS
-from ..symbols import s, signal, sym, t
 
 __all__ = [
     "COORDINATES",
@@ -37,7 +38,7 @@ __all__ = [
     "transfer_function",
 ]
 
-# The names (coordinates, states, inputs, outputs, TFs) live in qcar_sym.names.
+# The names (coordinates, states, inputs, outputs, TFs) live in qcar_sym.models.quarter_names.
 
 
 def _q():

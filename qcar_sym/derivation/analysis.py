@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import sympy as sp
 
+from qcar_sym.models.symbols import PARAMETERS, s, sym
+
 from ..diskcache import persistent
-from ..symbols import PARAMETERS, s, sym
 from . import INPUTS, characteristic_polynomial, mck, state_space, state_space_outputs
 
 __all__ = [

@@ -218,7 +218,7 @@ def _require_symbolic(name: str) -> None:
     if not get_model(name).symbolic:
         raise InputError(
             f"model {name!r} is evaluated numerically: its det Z(s) is too large to expand "
-            "symbolically (use qcar_sym.lti for its transfer functions)"
+            "symbolically (use qcar_sym.analysis.lti for its transfer functions)"
         )
 
 
@@ -276,7 +276,7 @@ def _hurwitz(name: str) -> tuple[sp.Expr, ...]:
     if len(get_model(name).coordinates) > HURWITZ_SYMBOLIC_MAX_DOF:
         raise InputError(
             f"model {name!r}: Routh-Hurwitz minors are evaluated numerically for more than "
-            f"{HURWITZ_SYMBOLIC_MAX_DOF} coordinates (qcar_sym.lti.LinearModel.hurwitz_stable)"
+            f"{HURWITZ_SYMBOLIC_MAX_DOF} coordinates (qcar_sym.analysis.lti.LinearModel.hurwitz_stable)"
         )
     c = _charpoly(name).all_coeffs()
     n = len(c) - 1
@@ -295,6 +295,6 @@ def hurwitz_minors(model) -> tuple[sp.Expr, ...]:
     """Leading principal minors of the Hurwitz matrix of det Z(s) (all > 0 <=> stable).
 
     Symbolic for models of at most :data:`HURWITZ_SYMBOLIC_MAX_DOF` coordinates; larger
-    ones use the numeric test of :meth:`qcar_sym.lti.LinearModel.hurwitz_stable`.
+    ones use the numeric test of :meth:`qcar_sym.analysis.lti.LinearModel.hurwitz_stable`.
     """
     return _hurwitz(_name(model))

@@ -2,7 +2,7 @@
 
 Pure SymPy, cached, nothing derived at import.  The road velocity ``zr'`` is white noise
 of intensity q [m^2/s] (``E[zr'(t) zr'(t+tau)] = q delta(tau)``; q = pi R V, see
-:mod:`qcar_sym.road`).  With the state ``xi = (zk - zr, zp - zr, zk', zp')`` the model is
+:mod:`qcar_sym.road.psd`).  With the state ``xi = (zk - zr, zp - zr, zk', zp')`` the model is
 ``xi' = A xi + b zr'`` with the *same* A as :func:`qcar_sym.derivation.state_space`
 (a rigid translation of the car loads no spring), ``b = (-1, -1, 0, 0)``, and A is
 Hurwitz for cs > 0.  The stationary covariance solves the Lyapunov equation
@@ -15,9 +15,10 @@ from functools import cache
 
 import sympy as sp
 
+from qcar_sym.models.quarter_names import RMS_OUTPUTS
+from qcar_sym.models.symbols import parameter_symbols, sym
+
 from ..diskcache import persistent
-from ..names import RMS_OUTPUTS
-from ..symbols import parameter_symbols, sym
 from . import state_space, state_space_outputs
 
 __all__ = [
@@ -36,7 +37,7 @@ __all__ = [
 #: after the five parameters, in this order).
 q = sym("q")  # white road-velocity intensity [m^2/s] (symbol table)
 g = sym("g")  # gravitational acceleration [m/s^2]
-#: RMS outputs (:data:`qcar_sym.names.RMS_OUTPUTS`): body acceleration [m/s^2],
+#: RMS outputs (:data:`qcar_sym.models.quarter_names.RMS_OUTPUTS`): body acceleration [m/s^2],
 #: suspension working space zk - zp [m] and dynamic tyre load over static weight [-].
 _SOURCE = {"body_acc": "body_acc", "suspension_travel": "suspension_travel", "tyre_load_ratio": "tyre_force"}
 
@@ -106,17 +107,12 @@ def rms(name: str) -> sp.Expr:
 
 
 @persistent
-def gradient(name: str, paper: bool = False) -> tuple[sp.Expr, ...]:
-    """Exact ``d rms / d p`` for p in (m1, m2, cs, k1, k2): ``(d var / d p) / (2 rms)``.
+def gradient(name: str) -> tuple[sp.Expr, ...]:
+    """Exact ``d rms / d p`` for p in (m1, m2, cs, k1, k2): ``(d var / d p) / (2 rms)``."""
+    return gradient_of(variance(name))
 
-    ``paper=True`` differentiates the paper's printed formula (eq. 29-31 with
-    ``pi R V = q``, :func:`qcar_sym.paper_rms.variance_in_q`) instead.
-    """
-    if paper:
-        from ..paper_rms import variance_in_q
 
-        v = variance_in_q(name)
-    else:
-        v = variance(name)
+def gradient_of(v: sp.Expr) -> tuple[sp.Expr, ...]:
+    """``d sqrt(v) / d p`` for p in (m1, m2, cs, k1, k2) of a variance expression ``v``."""
     root = sp.sqrt(v)
     return tuple(sp.simplify(sp.diff(v, p) / 2) / root for p in parameter_symbols())

@@ -1,6 +1,6 @@
 """Numeric kernels: the only module that lambdifies (NumPy, ``cse=True``).
 
-Every kernel takes the parameters in :data:`qcar_sym.symbols.PARAMETERS` order
+Every kernel takes the parameters in :data:`qcar_sym.models.symbols.PARAMETERS` order
 (m1, m2, cs, k1, k2; SI units) as scalars or arrays that broadcast together, and
 returns float arrays of shape ``batch_shape + result_shape``.  One call on arrays
 of 10^6 designs gives the same numbers as 10^6 scalar calls.
@@ -21,8 +21,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from qcar_sym.models.quarter_names import TRANSFER_FUNCTIONS
+
 from .. import diskcache as disk
-from ..names import TRANSFER_FUNCTIONS
 
 if TYPE_CHECKING:
     import sympy as sp
@@ -125,7 +126,7 @@ def _generate(spec: Spec) -> dict:
 
     import sympy as sp
 
-    from ..symbols import parameter_symbols
+    from qcar_sym.models.symbols import parameter_symbols
 
     args = parameter_symbols() if spec.args is None else tuple(spec.args)
     exprs = [_cheapest(sp.sympify(e)) if spec.cheapest else sp.sympify(e) for e in spec.exprs]

@@ -59,7 +59,7 @@ def pole_sensitivity() -> Callable:
     """Kernel ``f(p, m1, m2, cs, k1, k2)``: (..., 5) complex dp/d(theta) at a pole p."""
 
     def build():
-        from ..symbols import parameter_symbols, s
+        from qcar_sym.models.symbols import parameter_symbols, s
 
         return Spec(list(_X().pole_sensitivity()), (5,), (s, *parameter_symbols()), complex)
 

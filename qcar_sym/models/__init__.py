@@ -18,17 +18,22 @@ import importlib
 import pkgutil
 from functools import cache
 
+from .. import diskcache
 from ..errors import UnknownName
 from .base import Model
 
 __all__ = ["Model", "get", "names"]
 
 
+#: Modules of this package that are the model machinery, not models.
+_LIBRARY = frozenset({"base", "params", "quarter_names", "symbols", "vehicle"})
+
+
 @cache
 def _registry() -> dict[str, Model]:
     found = []
     for info in pkgutil.iter_modules(__path__):
-        if info.name == "base":
+        if info.name in _LIBRARY:
             continue
         mod = importlib.import_module(f"{__name__}.{info.name}")
         model = getattr(mod, "MODEL", None)
@@ -53,3 +58,6 @@ def get(name: str | Model) -> Model:
     if key not in reg:
         raise UnknownName(f"unknown model {name!r}; choose one of {', '.join(reg)}")
     return reg[key]
+
+
+diskcache.register_models(names, get)

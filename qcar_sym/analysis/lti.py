@@ -1,0 +1,360 @@
+"""Linear analysis of any vehicle model: state space, poles, modes, damping, stability,
+controllability, observability, frequency and transfer functions (SI units, rad/s).
+
+The state is ``x = (q - Q r, q')`` with ``Q = K^-1 Gk`` the static response to road
+elevation, driven by the actuator forces u and the road *velocities* w = r':
+
+    x' = A x + Bu u + Bw w,    A = [[0, I], [-M^-1 K, -M^-1 C]]
+
+(the usual A; it stays Hurwitz because a rigid lift of the car by the road loads no
+spring once Q is subtracted).  An output is ``y = Cx x + Du u + Dw w + Er r``; ``Dw``
+is non-zero only through tyre damping, ``Er`` only where the road can load a spring
+statically (the warp of a full car).  Transfer functions from road *elevation* are
+``H_r(s) = s H_w(s) + Er``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.linalg as sla
+
+from qcar_sym.errors import UnknownName
+from qcar_sym.kernels import model as KM
+from qcar_sym.models.vehicle import Vehicle
+
+from .rms import GRAVITY
+
+__all__ = [
+    "DampingRow",
+    "LinearModel",
+    "OutputMatrices",
+    "PoleDamping",
+    "linear_model",
+]
+
+
+@dataclass(frozen=True)
+class DampingRow:
+    """One mode: natural frequency ``wn`` [rad/s], damping ratio ``zeta``, damped ``wd`` [rad/s].
+
+    A complex pair p, p* gives |p|, -Re p/|p|, Im p; an overdamped mode (two real poles
+    p1, p2) the equivalent sqrt(p1 p2), -(p1 + p2)/(2 wn) >= 1 and wd = 0.
+    """
+
+    mode: int
+    wn: float
+    zeta: float
+    wd: float
+
+
+@dataclass(frozen=True)
+class PoleDamping:
+    """Per pole, as python-control's ``damp`` reports it: wn = |p|, zeta = -Re p / |p|."""
+
+    pole: complex
+    wn: float
+    zeta: float
+
+
+@dataclass(frozen=True)
+class OutputMatrices:
+    """``y = Cx x + Du u + Dw w + Er r`` for the outputs ``names`` (rows in that order)."""
+
+    names: tuple[str, ...]
+    Cx: np.ndarray
+    Du: np.ndarray
+    Dw: np.ndarray
+    Er: np.ndarray
+
+
+def sort_poles(p: np.ndarray) -> np.ndarray:
+    """Order poles by modulus (low mode first), positive imaginary part first."""
+    p = np.asarray(p, dtype=complex)
+    return p[np.lexsort((-p.imag, np.round(np.abs(p), 9)))]
+
+
+def damping_of_poles(p: np.ndarray) -> list[DampingRow]:
+    """Modes from poles: complex pairs and size-ordered pairs of real poles, low mode first."""
+    p = np.asarray(p, dtype=complex)
+    tol = 1e-9 * max(np.abs(p).max(), 1e-300)
+    pairs = [(q, np.conj(q)) for q in p if q.imag > tol]
+    real = np.sort(p.real[np.abs(p.imag) <= tol])[::-1]
+    pairs += [(complex(real[i]), complex(real[i + 1])) for i in range(0, len(real) - 1, 2)]
+    rows = []
+    for a, b in pairs:
+        wn = float(np.sqrt((a * b).real))
+        zeta = float(-(a + b).real / (2 * wn)) + 0.0 if wn > 0 else float("nan")
+        rows.append((wn, zeta, float(abs(a.imag))))
+    rows.sort(key=lambda r: r[0])
+    return [DampingRow(i + 1, *r) for i, r in enumerate(rows)]
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """The numeric linear system of one :class:`~qcar_sym.models.vehicle.Vehicle`.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.lti import linear_model
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> lm = linear_model(Vehicle.default("quarter"))
+    >>> [f"{w:.4f}" for w in lm.natural_frequencies]
+    ['6.5612', '79.5945']
+    >>> lm.asymptotically_stable
+    True
+    """
+
+    vehicle: Vehicle
+    g: float = GRAVITY
+
+    @property
+    def model(self):
+        return self.vehicle.model
+
+    @cached_property
+    def matrices(self) -> tuple[np.ndarray, ...]:
+        """Numeric (M, C, K, F, Gk, Gc)."""
+        return KM.matrices(self.model)(*self.vehicle.values)
+
+    @cached_property
+    def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(A, Bu, Bw, Q)``; see the module docstring."""
+        M, C, K, F, Gk, Gc = self.matrices
+        n = M.shape[0]
+        Minv = np.linalg.inv(M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+        Q = np.linalg.solve(K, Gk)
+        Bu = np.vstack([np.zeros_like(F), Minv @ F])
+        Bw = np.vstack([-Q, Minv @ Gc])
+        return A, Bu, Bw, Q
+
+    def outputs(self, names=None) -> OutputMatrices:
+        """Output matrices of ``names`` (default: every output of the model)."""
+        names = self.model.output_names if names is None else tuple(names)
+        R = KM.output_rows(self.model, names)(*self.vehicle.values, self.g)
+        M, C, K, F, Gk, Gc = self.matrices
+        _, _, _, Q = self.state_space
+        Minv = np.linalg.inv(M)
+        Ca = R["Ca"]
+        Cx = np.hstack([R["Cq"] - Ca @ Minv @ K, R["Cv"] - Ca @ Minv @ C])
+        Du = R["Du"] + Ca @ Minv @ F
+        Dw = R["Drd"] + Ca @ Minv @ Gc
+        Er = R["Cq"] @ Q + R["Dr"]
+        return OutputMatrices(names, Cx, Du, Dw, Er)
+
+    @cached_property
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of A [rad/s], low modulus first."""
+        return sort_poles(np.linalg.eigvals(self.state_space[0]))
+
+    @cached_property
+    def _modes(self):
+        M, _, K, *_ = self.matrices
+        w2, u = sla.eigh(K, M)
+        # sign: the first of the largest entries positive; "largest" to 1e-9 relative, so
+        # that modes with equal entries (a warp mode: +-a at four wheels) do not take
+        # their sign from round-off
+        a = np.abs(u)
+        idx = np.argmax(a >= (1 - 1e-9) * a.max(axis=0), axis=0)
+        u = u * np.sign(u[idx, np.arange(u.shape[1])])
+        return np.sqrt(np.clip(w2, 0.0, None)), u
+
+    @property
+    def natural_frequencies(self) -> np.ndarray:
+        """Undamped natural frequencies [rad/s] of ``K u = w^2 M u``, ascending."""
+        return self._modes[0]
+
+    @property
+    def mode_shapes(self) -> np.ndarray:
+        """Mass-normalised mode shapes (columns; the first largest entry of each column positive)."""
+        return self._modes[1]
+
+    @property
+    def damping(self) -> list[DampingRow]:
+        """Per mode (pairs of poles), low mode first."""
+        return damping_of_poles(self.poles)
+
+    @property
+    def damping_per_pole(self) -> list[PoleDamping]:
+        """Per pole, aligned with :attr:`poles` (python-control's ``damp``)."""
+        out = []
+        for p in self.poles:
+            wn = float(abs(p))
+            out.append(PoleDamping(complex(p), wn, float(-p.real / wn) + 0.0 if wn > 0 else float("nan")))
+        return out
+
+    @property
+    def asymptotically_stable(self) -> bool:
+        """All poles in the open left half-plane."""
+        return bool(np.all(self.poles.real < 0))
+
+    def lyapunov(self, Q: np.ndarray | None = None) -> np.ndarray:
+        """P of ``A^T P + P A = -Q`` (default Q = I); P > 0 proves asymptotic stability."""
+        A = self.state_space[0]
+        Q = np.eye(A.shape[0]) if Q is None else Q
+        return sla.solve_continuous_lyapunov(A.T, -Q)
+
+    def controllability_rank(self, actuators=None) -> int:
+        """Rank of ``[B AB ... A^(2n-1) B]`` for the actuator set (default: all), by the PBH test."""
+        A, Bu, *_ = self.state_space
+        names = self.model.actuator_names
+        cols = [names.index(a) for a in (names if actuators is None else actuators)]
+        return _pbh_rank(A, Bu[:, cols])
+
+    def observability_rank(self, outputs=None) -> int:
+        """Rank of the observability matrix from ``outputs`` (default: ``model.observe_from``)."""
+        A = self.state_space[0]
+        C = self.outputs(self.model.observe_from if outputs is None else outputs).Cx
+        return _pbh_rank(A.T, C.T)
+
+    def frequency_responses(self, outputs, inputs, w) -> np.ndarray:
+        """Complex ``H(jw)``, shape ``(len(w), len(outputs), len(inputs))``, from the Laplace matrix.
+
+        One solve of ``Z(jw) q = E(jw)`` per frequency serves every output and input.
+        """
+        m = self.model
+        for o in outputs:
+            m.output(o)
+        for i in inputs:
+            if i not in m.input_names:
+                raise UnknownName(
+                    f"unknown input {i!r} of model {m.name!r}; known: {', '.join(m.input_names)}"
+                )
+        M, C, K, F, Gk, Gc = self.matrices
+        R = KM.output_rows(m, tuple(outputs))(*self.vehicle.values, self.g)
+        w = np.atleast_1d(np.asarray(w, dtype=float))
+        s = (1j * w)[:, None, None]
+        Z = M * s**2 + C * s + K
+        E = np.concatenate([np.broadcast_to(F, Z.shape[:1] + F.shape), Gk + Gc * s], axis=2)
+        qv = np.linalg.solve(Z, E)  # (nw, n, n_inputs)
+        row = R["Cq"] + R["Cv"] * s + R["Ca"] * s**2  # (nw, no, n)
+        direct = np.concatenate(
+            [np.broadcast_to(R["Du"], Z.shape[:1] + R["Du"].shape), R["Dr"] + R["Drd"] * s], axis=2
+        )
+        H = row @ qv + direct
+        cols = [m.input_names.index(i) for i in inputs]
+        return H[:, :, cols]
+
+    def frequency_response(self, key: str, w) -> np.ndarray:
+        """Complex ``H(jw)`` of ``"output/input"``, ``w`` [rad/s] (any shape)."""
+        out, inp = _split_key(self.model, key)
+        w = np.asarray(w, dtype=float)
+        return self.frequency_responses((out,), (inp,), w.ravel())[:, 0, 0].reshape(w.shape)
+
+    def transfer_function(self, key: str) -> tuple[np.ndarray, np.ndarray]:
+        """``(num, den)`` coefficients, descending powers of s, den = det(M s^2 + C s + K).
+
+        Symbolic models: the lambdified Cramer's rule; others (``model.symbolic`` false):
+        numerically from the state space (``scipy.signal.ss2tf`` of the road-velocity
+        system, then ``H_r = s H_w + Er``), scaled to the same denominator.  Leading zero
+        coefficients of the numerator are dropped.
+        """
+        return self.transfer_functions((key,))[key]
+
+    def transfer_functions(self, keys) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """:meth:`transfer_function` of several keys (one kernel for a symbolic model)."""
+        keys = tuple(keys)
+        for k in keys:
+            _split_key(self.model, k)
+        if self.model.symbolic:
+            raw = KM.transfer_functions(self.model, keys)(*self.vehicle.values, self.g)
+        else:
+            raw = {k: self._numeric_tf(k) for k in keys}
+        out = {}
+        for k, (num, den) in raw.items():
+            num = np.trim_zeros(num, "f")
+            out[k] = (num if num.size else np.zeros(1)), den
+        return out
+
+    def _numeric_tf(self, key: str) -> tuple[np.ndarray, np.ndarray]:
+        from scipy.signal import ss2tf
+
+        out, inp = _split_key(self.model, key)
+        A, Bu, Bw, _ = self.state_space
+        om = self.outputs((out,))
+        nu = len(self.model.actuators)
+        j = self.model.input_names.index(inp)
+        lead = float(np.linalg.det(self.matrices[0]))  # det Z(s) has leading coefficient det M
+        if j < nu:
+            num, den = ss2tf(A, Bu[:, [j]], om.Cx, om.Du[:, [j]])
+            num = num[0]
+        else:
+            k = j - nu
+            nw, den = ss2tf(A, Bw[:, [k]], om.Cx, om.Dw[:, [k]])
+            num = np.polyadd(np.append(nw[0], 0.0), om.Er[0, k] * den)
+        num = np.asarray(num, dtype=float) * lead
+        den = np.asarray(den, dtype=float) * lead
+        # round-off of exact zeros: compare coefficients in units of the root radius rho
+        rho = abs(den[-1] / den[0]) ** (1.0 / (len(den) - 1))
+        scaled = np.abs(num) * rho ** np.arange(len(num) - 1, -1, -1.0)
+        num[scaled <= 1e-9 * scaled.max()] = 0.0
+        return num, den
+
+    def characteristic_polynomial(self) -> np.ndarray:
+        """det(M s^2 + C s + K), descending powers (symbolic kernel or det M * poly(poles))."""
+        if self.model.symbolic:
+            return KM.characteristic_polynomial(self.model)(*self.vehicle.values)
+        lead = float(np.linalg.det(self.matrices[0]))
+        return lead * np.real(np.poly(self.poles))
+
+    def hurwitz_stable(self) -> bool:
+        """Routh-Hurwitz test on the numeric characteristic polynomial (all leading minors > 0)."""
+        return bool(all(m > 0 for m in hurwitz_minors(self.characteristic_polynomial())))
+
+
+def hurwitz_minors(c) -> list[float]:
+    """Leading principal minors of the Hurwitz matrix of the polynomial ``c`` (descending, c[0] > 0).
+
+    Computed on the polynomial scaled to a unit root radius, so that the minors are
+    of order one; their signs are those of the unscaled minors.
+    """
+    c = np.asarray(c, dtype=float)
+    n = len(c) - 1
+    rho = abs(c[-1] / c[0]) ** (1.0 / n)
+    c = c / c[0] / rho ** np.arange(n + 1)
+    H = np.zeros((n, n))
+    for i in range(n):
+        for j in range(n):
+            k = 2 * (j + 1) - (i + 1)
+            if 0 <= k <= n:
+                H[i, j] = c[k]
+    return [float(np.linalg.det(H[:k, :k])) for k in range(1, n + 1)]
+
+
+def _pbh_rank(A: np.ndarray, B: np.ndarray, tol: float = 1e-9) -> int:
+    """Rank of the controllability matrix of (A, B) by the Popov-Belevitch-Hautus test.
+
+    Each eigenvalue lambda with ``rank [A - lambda I, B] < n`` is an uncontrollable mode;
+    the rank is n minus their number.  More robust than the Krylov matrix, whose columns
+    span the fast and slow modes over many orders of magnitude (14 states here).
+    Singular values are relative to ``||A||``, B's columns normalised.
+    """
+    n = A.shape[0]
+    scale = max(np.linalg.norm(A, 2), 1e-300)
+    Bn = B / np.maximum(np.linalg.norm(B, axis=0), 1e-300)
+    lost = 0
+    for lam in np.linalg.eigvals(A):
+        X = np.hstack([(A - lam * np.eye(n)) / scale, Bn.astype(complex)])
+        sv = np.linalg.svd(X, compute_uv=False)
+        lost += int(sv[-1] < tol)
+    return n - lost
+
+
+def _split_key(model, key: str) -> tuple[str, str]:
+    out, sep, inp = str(key).partition("/")
+    if not sep:
+        raise UnknownName(f"transfer function must be 'output/input', got {key!r}")
+    model.output(out)
+    if inp not in model.input_names:
+        raise UnknownName(
+            f"unknown input {inp!r} of model {model.name!r}; known: {', '.join(model.input_names)}"
+        )
+    return out, inp
+
+
+def linear_model(vehicle: Vehicle, g: float = GRAVITY) -> LinearModel:
+    """The :class:`LinearModel` of a vehicle (``g`` [m/s^2] scales tyre-load ratios)."""
+    return LinearModel(vehicle, g)

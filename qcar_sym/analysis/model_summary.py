@@ -1,0 +1,115 @@
+"""JSON-ready analysis of any model (``analyse --model NAME --json``) and its parameter table.
+
+The keys are a public contract (README): for every model the keys the quarter car's
+``analyse --json`` gives, plus ``model``, ``damping_ratios_per_pole`` (aligned with
+``poles``, as python-control's ``damp``), ``transfer_function_method`` and, in ``rms``,
+``infinite`` (output -> reason) for responses with no stationary variance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from qcar_sym.models import get as get_model
+from qcar_sym.models.vehicle import Vehicle
+
+from .lti import linear_model
+from .road_rms import rms as road_rms
+
+__all__ = ["analyse_model", "json_key", "parameter_table"]
+
+
+def json_key(name: str, unit: str) -> str:
+    """Output name with its unit, as the quarter car's JSON spells it: ``body_acc_m_s2``."""
+    suffix = {"1": "", "m/s^2": "_m_s2", "m": "_m", "rad/s^2": "_rad_s2", "rad": "_rad", "N": "_N"}
+    return name + suffix.get(unit, "_" + unit.replace("/", "_").replace("^", "").replace(" ", "_"))
+
+
+def parameter_table(model) -> list[dict]:
+    """Rows of the model's parameter table (``models NAME --json``).
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.model_summary import parameter_table
+    >>> row = parameter_table("half")[0]
+    >>> row["name"], row["unit"], row["default"]
+    ('ms', 'kg', 800.0)
+    """
+    m = get_model(model)
+    return [
+        {
+            "name": p.name,
+            "meaning": p.meaning,
+            "unit": p.unit,
+            "latex": p.latex,
+            "default": p.default,
+            "typical_range": list(p.typical),
+            "allowed": p.range_text(),
+            "source": p.source,
+        }
+        for p in m.parameters
+    ]
+
+
+def analyse_model(
+    vehicle: Vehicle, q: float | None = None, speed: float = 40.0, tracks: str = "independent"
+) -> dict:
+    """Analysis of one design of any model as a JSON-ready dict (SI units, rad/s).
+
+    ``q`` [m^2/s] and ``speed`` [m/s] set the random road of ``rms`` (none if ``q`` is
+    None or the car has no damping).  Transfer functions are every coordinate from every
+    input, keyed ``"output/input"``.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.model_summary import analyse_model
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> out = analyse_model(Vehicle.default("half"), q=8.0e-4, speed=20.0)
+    >>> out["model"], out["controllable"], sorted(out["rms"]["exact"])[:2]
+    ('half', True, ['body_acc_m_s2', 'pitch_acc_rad_s2'])
+    """
+    m = vehicle.model
+    lm = linear_model(vehicle)
+    n2 = 2 * len(m.coordinates)
+    keys = [f"{o}/{i}" for o in m.coordinate_names for i in m.input_names]
+    tfs = lm.transfer_functions(keys)
+    poles = lm.poles
+    damping = lm.damping
+    rc, ro = lm.controllability_rank(), lm.observability_rank()
+    out = {
+        "model": m.name,
+        "parameters": vehicle.as_dict(),
+        "transfer_functions": {k: {"num": n.tolist(), "den": d.tolist()} for k, (n, d) in tfs.items()},
+        "transfer_function_method": "symbolic" if m.symbolic else "numeric",
+        "characteristic_polynomial": np.asarray(lm.characteristic_polynomial()).tolist(),
+        "natural_frequencies_rad_s": lm.natural_frequencies.tolist(),
+        "mode_shapes": lm.mode_shapes.tolist(),
+        "poles": [{"re": float(p.real), "im": float(p.imag)} for p in poles],
+        "damping_ratios": [r.zeta for r in damping],
+        "damped_frequencies_rad_s": [r.wd for r in damping],
+        "damping_ratios_per_pole": [p.zeta for p in lm.damping_per_pole],
+        "asymptotically_stable": lm.asymptotically_stable and lm.hurwitz_stable(),
+        "controllable": rc == n2,
+        "observable": ro == n2,
+        "controllability": {
+            "input": ", ".join(m.actuator_names),
+            "inputs": list(m.actuator_names),
+            "rank": rc,
+            "states": n2,
+        },
+        "observability": {
+            "output": ", ".join(m.observe_from),
+            "outputs": list(m.observe_from),
+            "rank": ro,
+            "states": n2,
+        },
+        "rms": None,
+    }
+    if q is not None and lm.asymptotically_stable:
+        values = road_rms(vehicle, q, speed, tracks)
+        out["rms"] = {
+            "exact": {json_key(k, r.unit): r.value for k, r in values.items()},
+            "infinite": {json_key(k, r.unit): r.reason for k, r in values.items() if not r.finite},
+            "tracks": tracks,
+        }
+    return out

@@ -1,0 +1,282 @@
+"""Exact stationary RMS of any model on a random road with several wheel inputs (sec. 10).
+
+The road velocity of each wheel track is white noise of intensity q [m^2/s] (q = pi R V,
+:mod:`qcar_sym.road.psd`).  Contacts of one track see the same profile, the rear ones
+delayed by tau = (x_front - x) / V (wheelbase filtering).  With ``x' = A x + sum_j b_j
+w(t - tau_j)`` (:mod:`qcar_sym.analysis.lti`) the stationary covariance is, exactly,
+
+    P = q sum_{i, j} e^(A (tau_j - tau_i)) S_ij   (tau_j >= tau_i; the transpose otherwise),
+    A S_ij + S_ij A^T + b_i b_j^T = 0,
+
+i.e. for two contacts P = P11 + P22 + e^(A tau) S + (e^(A tau) S)^T.  An output
+``y = Cx x + Dw w + Er r`` whose road-elevation part ``Er r`` does not cancel over a
+track grows like a random walk; one whose ``Dw`` is non-zero (tyre damping passes the
+white road velocity straight through) has infinite variance: both are reported as
+infinite with the reason, never as a finite number.  Where ``Er`` cancels over the
+track but not per contact (the warp of a full car on independent tracks) the finite
+part ``-sum_j Er_j (r(t) - r(t - tau_j))`` is added in closed form as well.
+
+:func:`rms` evaluates one design with SciPy (Lyapunov, Sylvester, expm);
+:func:`rms_batch` many designs at once in the eigenbasis of A (one batched
+``numpy.linalg.eig``); :func:`rms_by_quadrature` is the frequency-domain cross-check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from qcar_sym.errors import InputError
+from qcar_sym.kernels import model as KM
+from qcar_sym.models import get as get_model
+from qcar_sym.models.vehicle import Vehicle, check_model_arrays
+
+from .lti import LinearModel, linear_model
+from .rms import GRAVITY
+
+__all__ = ["TRACKS", "RMSValue", "contact_groups", "rms", "rms_batch", "rms_by_quadrature"]
+
+TRACKS = ("independent", "correlated")
+
+
+@dataclass(frozen=True)
+class RMSValue:
+    """RMS of one output: ``value`` in ``unit``, or ``None`` with the ``reason`` it is infinite."""
+
+    name: str
+    unit: str
+    value: float | None
+    reason: str = ""
+
+    @property
+    def finite(self) -> bool:
+        return self.value is not None
+
+
+def contact_groups(model, values: dict[str, float], speed: float, tracks: str = "independent"):
+    """``[(contact indices, delays [s]), ...]``: one group per independent track.
+
+    ``tracks="correlated"`` puts every contact on one track (left = right).
+    """
+    m = get_model(model)
+    if tracks not in TRACKS:
+        raise InputError(f"tracks must be one of {', '.join(TRACKS)}, got {tracks!r}")
+    if not (math.isfinite(speed) and speed > 0):
+        raise InputError(f"speed = {speed!r} is out of range: speed must be > 0 m/s, finite")
+    xs = [r.x(values) for r in m.roads]
+    front = max(xs)
+    names = ["all"] if tracks == "correlated" else sorted({r.track for r in m.roads})
+    groups = []
+    for t in names:
+        idx = [j for j, r in enumerate(m.roads) if tracks == "correlated" or r.track == t]
+        groups.append((idx, [(front - xs[j]) / speed for j in idx]))
+    return groups
+
+
+def _check_q(q: float) -> float:
+    q = float(q)
+    if not (math.isfinite(q) and q > 0):
+        raise InputError(f"road intensity q = {q!r} is out of range: q must be > 0 m^2/s, finite")
+    return q
+
+
+def _infinite_reason(name: str, dw: np.ndarray, er: np.ndarray, groups) -> str:
+    if np.any(dw != 0):
+        return f"{name} contains the white road velocity itself (tyre damping): infinite on a white-velocity road"
+    for idx, _ in groups:
+        total = er[idx].sum()
+        if abs(total) > 1e-9 * max(np.abs(er[idx]).sum(), 1e-300) and abs(total) > 1e-12:
+            return f"{name} follows the road elevation itself (a random walk): no stationary variance"
+    return ""
+
+
+def rms(
+    vehicle: Vehicle,
+    q: float,
+    speed: float,
+    tracks: str = "independent",
+    outputs=None,
+    g: float = GRAVITY,
+) -> dict[str, RMSValue]:
+    """Exact RMS of ``outputs`` (default ``model.rms_outputs``) for one design.
+
+    Parameters
+    ----------
+    vehicle
+        The design (any model).
+    q
+        White road-velocity intensity per track [m^2/s].
+    speed
+        Vehicle speed V [m/s] (sets the wheelbase delay).
+    tracks
+        ``"independent"`` (left and right profiles uncorrelated) or ``"correlated"``.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.road_rms import rms
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> r = rms(Vehicle.default("quarter"), q=8.168e-4, speed=40.0)
+    >>> f"{r['body_acc'].value:.4f} {r['body_acc'].unit}"
+    '1.8406 m/s^2'
+    >>> bus = Vehicle.default("quarter").replace(ct=15020.0)
+    >>> rms(bus, q=8.168e-4, speed=40.0)["tyre_load_ratio"].value is None
+    True
+    """
+    m = vehicle.model
+    q = _check_q(q)
+    names = m.rms_outputs if outputs is None else tuple(outputs)
+    lm = linear_model(vehicle, g)
+    if not lm.asymptotically_stable:
+        raise InputError("the car is not asymptotically stable (zero damping?): an RMS needs damping > 0")
+    A, _, Bw, _ = lm.state_space
+    om = lm.outputs(names)
+    groups = contact_groups(m, vehicle.as_dict(), speed, tracks)
+    P = np.zeros_like(A)
+    cross = np.zeros((len(names),))
+    extra = np.zeros((len(names),))
+    for idx, tau in groups:
+        for a, i in enumerate(idx):
+            for b, j in enumerate(idx):
+                if tau[b] < tau[a] or (tau[b] == tau[a] and b < a):
+                    continue
+                S = sla.solve_sylvester(A, A.T, -np.outer(Bw[:, i], Bw[:, j]))
+                term = sla.expm(A * (tau[b] - tau[a])) @ S
+                P += term if i == j else term + term.T
+        er = om.Er[:, idx]
+        for b in range(len(idx)):
+            cov = np.zeros(A.shape[0])  # Cov(x, r(t) - r(t - tau_j)) / q
+            for a, i in enumerate(idx):
+                d = tau[b] - tau[a]
+                if d > 0:
+                    cov += np.linalg.solve(A, (sla.expm(A * d) - np.eye(A.shape[0])) @ Bw[:, i])
+            cross += -2 * er[:, b] * (om.Cx @ cov)
+            extra += er[:, b] * (er @ np.minimum(tau[b], np.asarray(tau)))
+    var = q * (np.einsum("ok,kl,ol->o", om.Cx, P, om.Cx) + cross + extra)
+    out = {}
+    for o, name in enumerate(names):
+        reason = _infinite_reason(name, om.Dw[o], om.Er[o], groups)
+        val = None if reason else float(math.sqrt(max(var[o], 0.0)))
+        out[name] = RMSValue(name, m.output(name).unit, val, reason)
+    return out
+
+
+def rms_batch(
+    model,
+    params: dict,
+    q,
+    speed,
+    tracks: str = "independent",
+    outputs=None,
+    g: float = GRAVITY,
+) -> np.ndarray:
+    """Exact RMS of many designs at once: array (N, len(outputs)); infinite ones are ``inf``.
+
+    ``params`` maps parameter names to arrays of one shape (N,) (missing names: the
+    model's defaults); ``q`` and ``speed`` are scalars.  One batched eigendecomposition
+    of A replaces the per-design Lyapunov, Sylvester and expm solves of :func:`rms`;
+    the delays vary per design (they depend on a, b).
+    """
+    m = get_model(model)
+    vals = np.broadcast_arrays(*check_model_arrays(m, params))
+    vals = [np.atleast_1d(v).ravel() for v in vals]
+    q = _check_q(q)
+    names = m.rms_outputs if outputs is None else tuple(outputs)
+    Mm, Cm, Km, Fm, Gk, Gc = KM.matrices(m)(*vals)
+    R = KM.output_rows(m, names)(*vals, g)
+    N, n = Mm.shape[0], Mm.shape[1]
+    Minv = np.linalg.inv(Mm)
+    MK, MC = Minv @ Km, Minv @ Cm
+    A = np.zeros((N, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -MK
+    A[:, n:, n:] = -MC
+    Q = np.linalg.solve(Km, Gk)
+    Bw = np.concatenate([-Q, Minv @ Gc], axis=1)
+    Ca = R["Ca"]
+    Cx = np.concatenate([R["Cq"] - Ca @ MK, R["Cv"] - Ca @ MC], axis=2)
+    Dw = R["Drd"] + Ca @ Minv @ Gc
+    Er = R["Cq"] @ Q + R["Dr"]
+    lam, V = np.linalg.eig(A)
+    if np.any(lam.real >= 0):
+        raise InputError("a design is not asymptotically stable (zero damping?): an RMS needs damping > 0")
+    Bt = np.linalg.solve(V, Bw.astype(complex))  # (N, 2n, m_r)
+    ct = Cx @ V  # (N, no, 2n)
+    den = lam[:, :, None] + lam[:, None, :]
+    values = dict(zip(m.parameter_names, vals, strict=True))
+    xs = np.stack([sum(f * values[p] for p, f in r.position) + 0 * vals[0] for r in m.roads], axis=1)
+    front = xs.max(axis=1, keepdims=True)
+    tau_all = (front - xs) / float(speed)
+    groups = contact_groups(m, {k: float(v[0]) for k, v in values.items()}, float(speed), tracks)
+    var = np.zeros((N, len(names)))
+    infinite = np.any(Dw != 0, axis=2)
+    for idx, _ in groups:
+        tau = tau_all[:, idx]
+        for a, i in enumerate(idx):
+            for b, j in enumerate(idx):
+                if b < a:
+                    continue
+                d = tau[:, b] - tau[:, a]  # may be negative for some designs: use the transpose
+                X = -Bt[:, :, i, None] * Bt[:, None, :, j] / den
+                Xt = -Bt[:, :, j, None] * Bt[:, None, :, i] / den
+                e_pos = np.exp(lam * np.abs(d)[:, None])
+                left = np.where((d >= 0)[:, None, None], X, Xt)
+                t = np.einsum("nok,nk,nkl,nol->no", ct, e_pos, left, ct).real
+                var += t if i == j else 2 * t
+        er = Er[:, :, idx]
+        total = er.sum(axis=2)
+        scale = np.abs(er).sum(axis=2)
+        infinite |= (np.abs(total) > 1e-9 * scale) & (np.abs(total) > 1e-12)
+        if np.any(np.abs(er) > 0):
+            for b in range(len(idx)):
+                cov = np.zeros((N, len(names)))
+                for a, i in enumerate(idx):
+                    d = tau[:, b] - tau[:, a]
+                    pos = d > 0
+                    if not np.any(pos):
+                        continue
+                    f = np.where(pos[:, None], (np.exp(lam * np.where(pos, d, 0)[:, None]) - 1) / lam, 0)
+                    cov += np.einsum("nok,nk,nk->no", ct, f, Bt[:, :, i]).real
+                var += -2 * er[:, :, b] * cov
+                var += er[:, :, b] * np.einsum("noj,nj->no", er, np.minimum(tau[:, [b]], tau))
+    out = np.sqrt(np.clip(q * var, 0.0, None))
+    out[infinite] = np.inf
+    return out
+
+
+def rms_by_quadrature(
+    vehicle: Vehicle,
+    q: float,
+    speed: float,
+    tracks: str = "independent",
+    outputs=None,
+    g: float = GRAVITY,
+    w_max: float = 2e4,
+    n: int = 100_001,
+) -> dict[str, float]:
+    """Cross-check: ``sigma^2 = (q / pi) int_0^inf sum_tracks |sum_j H_j(jw) e^(-jw tau_j)|^2 / w^2 dw``.
+
+    ``H_j`` from the Laplace matrix (:meth:`qcar_sym.analysis.lti.LinearModel.frequency_responses`);
+    Simpson's rule on a grid log-spaced below 1 rad/s, ``n`` points up to ``w_max`` and
+    a dense patch of +/- 30 half-widths around each resonance, plus the tail beyond
+    ``w_max`` where H is constant.  About 1e-6 relative; only for finite outputs.
+    """
+    from scipy.integrate import simpson
+
+    lm: LinearModel = linear_model(vehicle, g)
+    m = vehicle.model
+    names = m.rms_outputs if outputs is None else tuple(outputs)
+    patches = [abs(p.imag) + abs(p.real) * np.linspace(-30, 30, 1201) for p in lm.poles if p.imag > 0]
+    w = np.concatenate([np.geomspace(1e-6, 1.0, 2001), np.linspace(1.0, w_max, n), *patches])
+    w = np.unique(w[(w >= 1e-6) & (w <= w_max)])
+    H = lm.frequency_responses(names, m.road_names, w)  # (nw, no, nr)
+    total = np.zeros((w.size, len(names)))
+    for idx, tau in contact_groups(m, vehicle.as_dict(), speed, tracks):
+        phase = np.exp(-1j * w[:, None] * np.asarray(tau)[None, :])  # (nw, len(idx))
+        h = np.einsum("wok,wk->wo", H[:, :, idx], phase)
+        total += np.abs(h) ** 2 / w[:, None] ** 2
+    tail = total[-1] * w[-1]  # int_{w_max}^inf C / w^2 dw
+    var = q / math.pi * (simpson(total, x=w, axis=0) + tail)
+    return {k: float(math.sqrt(v)) for k, v in zip(names, var, strict=True)}

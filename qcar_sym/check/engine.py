@@ -1,0 +1,835 @@
+"""Check a formula anyone typed against the model's derivation (``python -m qcar_sym check``).
+
+A *quantity* is something the derivation gives: a transfer function (``zk/zr``), an
+equation-of-motion residual (``eom.zk``), an entry of M, C or K (``M[1,1]``) or an exact
+RMS variance (``var.body_acc``).  :func:`check` parses the user's formula with the
+whitelist parser of :mod:`qcar_sym.formula.parser` (nothing is evaluated), checks its dimensions
+term by term, decides exact equality with SymPy and evaluates both sides at seeded random
+physical parameter points.
+
+The quantity table is a function of a small :class:`Model` object, so another model
+plugs in by building one; :data:`QUARTER` is the 2-DOF quarter car of
+:mod:`qcar_sym.derivation`.
+
+Equality is exact: a formula that differs from the model's by a constant factor is *not*
+equal (for an equation residual an overall sign or scale is a different residual), and
+the factor is reported as ``constant_factor``.  A dimensionally inconsistent formula is
+never equal.
+"""
+
+from __future__ import annotations
+
+import math
+import signal as _signal
+import threading
+from collections.abc import Callable, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from qcar_sym import derivation as D
+from qcar_sym.derivation import rms as DR
+from qcar_sym.errors import InputError
+from qcar_sym.formula.dimensions import DIMENSIONS, Dim, format_dimension
+from qcar_sym.formula.parser import FormulaError, Name, check_dimensions, parse
+from qcar_sym.models.symbols import PARAMETERS, info, sym
+
+__all__ = [
+    "formula_text",
+    "DEFAULT_POINTS",
+    "DEFAULT_SEED",
+    "KINDS",
+    "MODELS",
+    "NUMERIC_TOLERANCE",
+    "QUARTER",
+    "TIME_LIMIT",
+    "FormulaError",
+    "Model",
+    "Quantity",
+    "check",
+    "get_model",
+    "list_quantities",
+    "name_table",
+    "quantities",
+    "verdict_text",
+]
+
+#: Random parameter points of the numeric check, and the seed of ``numpy.random.default_rng``.
+DEFAULT_POINTS = 16
+DEFAULT_SEED = 0
+#: Largest relative difference the numeric check accepts as equal (30-digit arithmetic).
+NUMERIC_TOLERANCE = 1e-12
+#: Seconds SymPy may spend deciding symbolically before the numeric check decides alone.
+TIME_LIMIT = 10.0
+
+KINDS = {
+    "transfer_function": "transfer functions",
+    "equation": "equations of motion",
+    "matrix_entry": "entries of M, C, K",
+    "variance": "RMS variances",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """What :func:`quantities` needs to know about a model.
+
+    Parameters and road symbols are positive and sampled log-uniformly in ``ranges``;
+    coordinates and inputs are signals of time (written ``zk``, ``zk_d``, ``zk_dd`` in a
+    formula); ``dimensions`` gives the (kg, m, s) exponents of every name.
+    """
+
+    name: str
+    description: str
+    parameters: tuple[str, ...]
+    coordinates: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: Mapping[str, str]
+    road: tuple[str, ...]
+    dimensions: Mapping[str, tuple[int, int, int]]
+    ranges: Mapping[str, tuple[float, float]]
+    equations_of_motion: Callable[[], Sequence[sp.Expr]]
+    matrices: Callable[[], Mapping[str, sp.Matrix]]
+    transfer_function: Callable[[str], tuple[sp.Poly, sp.Poly]]
+    output_definitions: Callable[[], Mapping[str, sp.Expr]]
+    variances: Mapping[str, Callable[[], sp.Expr]]
+    variance_meanings: Mapping[str, str]
+    identities: Callable[[], Mapping[sp.Symbol, sp.Expr]]
+    #: name -> SymPy symbol, name -> (meaning, unit); default: the paper's symbol table
+    symbol: Callable[[str], sp.Symbol] | None = None
+    describe: Callable[[str], tuple[str, str]] | None = None
+    #: further signal names a formula may use (road velocities ``zr_d`` with tyre damping)
+    extra_signals: tuple[str, ...] = ()
+
+    def sym(self, name: str) -> sp.Symbol:
+        if self.symbol is not None:
+            return self.symbol(name)
+        return (
+            sym(name)
+            if name in self.parameters
+            or name in self.coordinates
+            or name in self.inputs
+            or name in (*self.road, "s", "t")
+            else sp.Symbol(name)
+        )
+
+    def meaning(self, name: str) -> str:
+        return self.describe(name)[0] if self.describe is not None else info(name).meaning
+
+    def unit(self, name: str) -> str:
+        return self.describe(name)[1] if self.describe is not None else info(name).unit
+
+
+@dataclass(frozen=True, eq=False)
+class Quantity:
+    """One row of ``check --list``: a key, what it is, the names a formula may use."""
+
+    key: str
+    kind: str
+    meaning: str
+    dimension: Dim
+    names: Mapping[str, Name]
+    convention: str
+    reference: Callable[[], sp.Expr]
+
+
+def _quarter_matrices() -> dict[str, sp.Matrix]:
+    M, C, K, _ = D.mck()
+    return {"M": M, "C": C, "K": K}
+
+
+def _pi_rv() -> dict:
+    return {sym("q"): sp.pi * sym("R") * sym("V")}
+
+
+#: The 2-DOF quarter car of :mod:`qcar_sym.derivation` (Tab. 1 symbols).
+QUARTER = Model(
+    name="quarter",
+    description="2-DOF quarter car (paper eq. 1-25 and sec. 10; qcar_sym.derivation)",
+    parameters=PARAMETERS,
+    coordinates=D.COORDINATES,
+    inputs=D.INPUTS,
+    outputs=D.OUTPUTS,
+    road=("q", "R", "V", "g"),
+    dimensions=DIMENSIONS,
+    # physically plausible ranges (SI), passenger cars to light trucks; road as sec. 10-11
+    ranges={
+        "m1": (50.0, 2000.0),
+        "m2": (10.0, 200.0),
+        "cs": (50.0, 2e4),
+        "k1": (1e3, 1e6),
+        "k2": (1e4, 5e6),
+        "R": (1e-7, 1e-4),
+        "V": (1.0, 60.0),
+        "g": (9.78, 9.83),
+    },
+    equations_of_motion=D.equations_of_motion,
+    matrices=_quarter_matrices,
+    transfer_function=D.transfer_function,
+    output_definitions=D.output_definitions,
+    variances={name: (lambda n=name: DR.variance(n)) for name in DR.RMS_OUTPUTS},
+    variance_meanings={
+        "body_acc": "variance of the body acceleration zk''",
+        "suspension_travel": "variance of the suspension travel zk - zp",
+        "tyre_load_ratio": "variance of the dynamic tyre load over the static weight, k2 (zr - zp) / ((m1 + m2) g)",
+    },
+    identities=_pi_rv,
+)
+
+_UNITS = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "N": (1, 1, -2), "rad": (0, 0, 0), "1": (0, 0, 0)}
+
+
+def unit_dimension(unit: str) -> tuple[int, int, int]:
+    """(kg, m, s) exponents of a unit of the model tables: ``"N s/m"``, ``"kg m^2"``, ``"m/s^2"``.
+
+    Examples
+    --------
+    >>> unit_dimension("N s/m"), unit_dimension("kg m^2"), unit_dimension("rad/s^2")
+    ((1, 0, -1), (1, 2, 0), (0, 0, -2))
+    """
+    total = [0, 0, 0]
+    num, _, den = unit.partition("/")
+    for sign, part in ((1, num), (-1, den)):
+        for factor in part.split():
+            base, _, power = factor.partition("^")
+            vec = _UNITS[base]
+            k = sign * int(power or 1)
+            total = [t + k * v for t, v in zip(total, vec, strict=True)]
+    return tuple(total)
+
+
+def from_registry(name: str) -> Model:
+    """A :class:`Model` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
+
+    Its quantities are the transfer functions, equation-of-motion rows and M, C, K entries
+    of :mod:`qcar_sym.derivation.model` (no RMS variances: those are in closed form for
+    the paper's quarter car only).  Parameters are sampled in their advisory ranges.
+    """
+    from qcar_sym.derivation import model as DM
+    from qcar_sym.models import get
+
+    m = get(name)
+    if not m.symbolic:
+        raise InputError(f"model {m.name!r} is evaluated numerically: check needs a symbolic model")
+    S = DM.symbols(m)
+    symbols = {**S.p, **S.q, **S.r, **S.u, "g": S.g, "s": DM.s, "t": sp.Symbol("t", real=True)}
+    for c in m.coordinate_names:
+        symbols[_deriv_name(c, 1)] = S.v[c]
+        symbols[_deriv_name(c, 2)] = S.a[c]
+    table = {p.name: (p.meaning, p.unit) for p in m.parameters}
+    table.update({c.name: (c.meaning, c.unit) for c in m.coordinates})
+    table.update({a.name: (a.meaning, a.unit) for a in m.actuators})
+    table.update({r.name: (r.meaning, "m") for r in m.roads})
+    table.update({_deriv_name(r.name, 1): ("velocity of " + r.meaning, "m/s") for r in m.roads})
+    symbols.update({_deriv_name(r, 1): S.rd[r] for r in m.road_names})
+    table.update(
+        {"g": ("gravitational acceleration", "m/s^2"), "s": ("Laplace variable", "1/s"), "t": ("time", "s")}
+    )
+    dims = {n: unit_dimension(u.replace("1/s", "s^-1")) for n, (_, u) in table.items()}
+    dims["s"], dims["t"] = (0, 0, -1), (0, 0, 1)
+    ranges = {
+        p.name: (p.typical[0] if p.typical[0] > 0 else p.typical[1] / 100, p.typical[1]) for p in m.parameters
+    }
+    ranges["g"] = (9.78, 9.83)
+    X = DM.matrices(m)
+    return Model(
+        name=m.name,
+        description=f"{m.title} (qcar_sym.models.{m.name}; qcar_sym.derivation.model)",
+        parameters=m.parameter_names,
+        coordinates=m.coordinate_names,
+        inputs=m.input_names,
+        outputs={o.name: o.meaning for o in m.outputs},
+        road=("g",),
+        dimensions=dims,
+        ranges=ranges,
+        equations_of_motion=lambda: DM.equations_of_motion(m),
+        matrices=lambda: {"M": X.M, "C": X.C, "K": X.K},
+        transfer_function=lambda key: DM.transfer_function(m, key),
+        output_definitions=lambda: DM.definition(m).outputs,
+        variances={},
+        variance_meanings={},
+        identities=dict,
+        symbol=lambda n: symbols.get(n) or sp.Symbol(n),
+        describe=lambda n: table[n],
+        extra_signals=tuple(_deriv_name(r, 1) for r in m.road_names),
+    )
+
+
+def model_names() -> tuple[str, ...]:
+    """The models ``check --model`` accepts: the paper's quarter car and every symbolic model."""
+    from qcar_sym.models import get, names
+
+    return tuple(dict.fromkeys(["quarter", *(n for n in names() if get(n).symbolic)]))
+
+
+#: The models ``check --model`` accepts, built on first use (``quarter`` is the paper's
+#: 5-parameter car with its RMS variances; the others come from :mod:`qcar_sym.models`).
+MODELS: dict[str, Model] = {QUARTER.name: QUARTER}
+
+
+def get_model(name: str) -> Model:
+    """The model of a name (the ``--model`` of ``check``).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`MODELS`.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ValueError
+        Naming the known models.
+
+    Examples
+    --------
+    >>> get_model("quarter").coordinates
+    ('zk', 'zp')
+    >>> get_model("van")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    qcar_sym.errors.InputError: unknown model 'van'; known models: quarter, ...
+    """
+    known = model_names()
+    key = str(name).strip().lower()
+    if key not in known:
+        raise InputError(f"unknown model {name!r}; known models: {', '.join(known)}")
+    if key not in MODELS:
+        MODELS[key] = from_registry(key)
+    return MODELS[key]
+
+
+# ---------------------------------------------------------------- the quantity table
+
+
+def _dim(t) -> Dim:
+    return tuple(Fraction(x) for x in t)
+
+
+def _plus(a: Dim, b: Dim, k=1) -> Dim:
+    return tuple(x + k * y for x, y in zip(a, b, strict=True))
+
+
+_ZERO: Dim = (Fraction(0),) * 3
+
+
+def _deriv_name(name: str, order: int) -> str:
+    return name + ("_" + "d" * order if order else "")
+
+
+def _expr_dimension(expr: sp.Expr, table: Mapping[str, Dim]) -> Dim:
+    """Dimension of a SymPy expression of the model (signals, derivatives); sums must agree."""
+    time = _dim(table["t"])
+    if expr.is_number:
+        return _ZERO
+    if isinstance(expr, sp.Symbol):
+        return table[expr.name]
+    if isinstance(expr, sp.Derivative):
+        order = sum(n for _, n in expr.variable_count)
+        return _plus(_expr_dimension(expr.expr, table), time, -order)
+    if isinstance(expr, sp.core.function.AppliedUndef):
+        return table[expr.func.__name__]
+    if isinstance(expr, sp.Add):
+        dims = {_expr_dimension(a, table) for a in expr.args}
+        if len(dims) != 1:
+            raise AssertionError(f"the model's {expr} is not dimensionally homogeneous")
+        return dims.pop()
+    if isinstance(expr, sp.Mul):
+        total = _ZERO
+        for a in expr.args:
+            total = _plus(total, _expr_dimension(a, table))
+        return total
+    if isinstance(expr, sp.Pow) and expr.exp.is_Rational:
+        base = _expr_dimension(expr.base, table)
+        return tuple(x * Fraction(int(expr.exp.p), int(expr.exp.q)) for x in base)
+    raise AssertionError(f"no dimension for {expr!r}")
+
+
+def _to_symbols(expr: sp.Expr) -> sp.Expr:
+    """Signals and their time derivatives as plain symbols ``zk``, ``zk_d``, ``zk_dd``."""
+    t = sym("t")
+    subs = {}
+    for d in expr.atoms(sp.Derivative):
+        order = sum(n for v, n in d.variable_count if v == t)
+        subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, order))
+    expr = expr.xreplace(subs)
+    fs = {f: sym(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)}
+    return expr.xreplace(fs)
+
+
+def _residual_text(expr: sp.Expr, model: Model) -> str:
+    """A residual grouped by signal order: accelerations, velocities, positions, inputs."""
+    groups = [[_deriv_name(c, k) for c in model.coordinates] for k in (2, 1, 0)]
+    groups.append(list(model.inputs))
+    params = [model.sym(p) for p in model.parameters]
+    parts, rest = [], sp.expand(expr)
+    for names in groups:
+        wanted = {model.sym(n) for n in names}
+        part = sp.Add(*[a for a in sp.Add.make_args(rest) if a.free_symbols & wanted])
+        rest = sp.expand(rest - part)
+        if part != 0:
+            parts.append(sp.sstr(sp.collect(part, params)))
+    if rest != 0:
+        parts.append(sp.sstr(rest))
+    return " + ".join(parts).replace("+ -", "- ")
+
+
+def name_table(model: Model = QUARTER) -> dict[str, Name]:
+    """Every name a formula of the model may use, with its symbol and dimension (derives nothing).
+
+    Parameters, road symbols and ``s``; each coordinate with its derivatives ``_d`` and
+    ``_dd``; the inputs.  Each quantity allows a subset (see :func:`list_quantities`).
+
+    Parameters
+    ----------
+    model : Model
+        The model (default: the quarter car).
+
+    Returns
+    -------
+    dict of str to Name
+
+    Examples
+    --------
+    >>> from qcar_sym.formula.dimensions import format_dimension
+    >>> table = name_table()
+    >>> format_dimension(table["zk_dd"].dimension), table["zk_dd"].meaning
+    ('m s^-2', 'acceleration of body vertical displacement')
+    """
+    table = {}
+    for n in (*model.parameters, *model.road, "s"):
+        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
+    time = _dim(model.dimensions["t"])
+    for c in model.coordinates:
+        base = _dim(model.dimensions[c])
+        for order, what in ((0, ""), (1, "velocity of "), (2, "acceleration of ")):
+            n = _deriv_name(c, order)
+            table[n] = Name(model.sym(n), _plus(base, time, -order), what + model.meaning(c))
+    for u in model.inputs:
+        table[u] = Name(model.sym(u), _dim(model.dimensions[u]), model.meaning(u))
+    for n in model.extra_signals:
+        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
+    return table
+
+
+def _subset(table: Mapping[str, Name], names) -> dict[str, Name]:
+    return {n: table[n] for n in names}
+
+
+def quantities(model: Model = QUARTER) -> dict[str, Quantity]:
+    """Every quantity of a model a formula can be checked against, by key.
+
+    Parameters
+    ----------
+    model : Model
+        The model (default: the quarter car).
+
+    Returns
+    -------
+    dict of str to Quantity
+        Transfer functions ``output/input``, ``eom.<coordinate>`` residuals,
+        ``M[i,j]``/``C[i,j]``/``K[i,j]`` (1-based) and ``var.<output>``.
+
+    Examples
+    --------
+    >>> table = quantities()
+    >>> [k for k in ("zk/zr", "zp/fa", "eom.zk", "M[1,1]", "K[2,2]", "var.body_acc") if k in table]
+    ['zk/zr', 'zp/fa', 'eom.zk', 'M[1,1]', 'K[2,2]', 'var.body_acc']
+    >>> table["K[2,2]"].reference()
+    k1 + k2
+    """
+    return _quantities(model)
+
+
+@cache
+def _quantities(model: Model) -> dict[str, Quantity]:
+    names = name_table(model)
+    dims = {n: _dim(d) for n, d in model.dimensions.items()}
+    dims.update({n: v.dimension for n, v in names.items()})
+    params = list(model.parameters)
+    signals = [n for n in names if n not in (*model.parameters, *model.road, "s")]
+    out: dict[str, Quantity] = {}
+
+    defs = model.output_definitions
+    for o, meaning in model.outputs.items():
+        for u in model.inputs:
+            key = f"{o}/{u}"
+
+            def ref(key=key):
+                num, den = model.transfer_function(key)
+                return num.as_expr() / den.as_expr()
+
+            d_out = _expr_dimension(defs()[o], dims)
+            dim = _plus(d_out, dims[u], -1)
+            out[key] = Quantity(
+                key,
+                "transfer_function",
+                f"{meaning} per {model.meaning(u)} [{model.unit(u)}]",
+                dim,
+                _subset(names, [*params, "s"]),
+                "Y(s)/U(s) at zero initial conditions, a rational function of s (num/den in any arrangement)",
+                cache(ref),
+            )
+
+    eom = [
+        cache(lambda i=i: sp.expand(_to_symbols(model.equations_of_motion()[i])))
+        for i in range(len(model.coordinates))
+    ]
+    eom_dims = []
+    for i, c in enumerate(model.coordinates):
+        ref = eom[i]
+        d = _expr_dimension(ref(), dims)
+        eom_dims.append(d)
+        residual = _residual_text(ref(), model)
+        out[f"eom.{c}"] = Quantity(
+            f"eom.{c}",
+            "equation",
+            f"equation of motion of {c} ({model.meaning(c)})",
+            d,
+            _subset(names, [*params, *signals]),
+            f"residual {residual} = 0",
+            ref,
+        )
+
+    mats = model.matrices
+    for letter, order, what in (("M", 2, "mass"), ("C", 1, "damping"), ("K", 0, "stiffness")):
+        for i, ci in enumerate(model.coordinates):
+            for j, cj in enumerate(model.coordinates):
+                key = f"{letter}[{i + 1},{j + 1}]"
+                qj = _deriv_name(cj, order)
+                out[key] = Quantity(
+                    key,
+                    "matrix_entry",
+                    f"{what} matrix, row {i + 1} ({ci}), column {j + 1} ({cj})",
+                    _plus(eom_dims[i], names[qj].dimension, -1),
+                    _subset(names, params),
+                    f"coefficient of {qj} in eom.{ci}",
+                    cache(lambda letter=letter, i=i, j=j: mats()[letter][i, j]),
+                )
+
+    for v, fn in model.variances.items():
+        key = f"var.{v}"
+        out[key] = Quantity(
+            key,
+            "variance",
+            model.variance_meanings[v],
+            _expr_dimension(fn(), dims),
+            _subset(names, [*params, *model.road]),
+            "stationary variance under white road velocity of intensity q [m^2/s]; write q or pi*R*V",
+            cache(fn),
+        )
+    return out
+
+
+def list_quantities(model: Model = QUARTER) -> list[dict]:
+    """The rows of ``check --list``: key, kind, meaning, dimension, names, convention.
+
+    Examples
+    --------
+    >>> row = next(r for r in list_quantities() if r["key"] == "eom.zk")
+    >>> row["convention"]
+    'residual m1*zk_dd + cs*(zk_d - zp_d) + k1*(zk - zp) - fa = 0'
+    >>> row["dimension"]
+    'kg m s^-2'
+    """
+    return [
+        {
+            "key": q.key,
+            "kind": q.kind,
+            "meaning": q.meaning,
+            "dimension": format_dimension(q.dimension),
+            "names": [*q.names, "pi", "sqrt"],
+            "convention": q.convention,
+        }
+        for q in quantities(model).values()
+    ]
+
+
+# ---------------------------------------------------------------- the comparison
+
+
+class _Timeout(Exception):
+    pass
+
+
+@contextmanager
+def _time_limit(seconds: float | None):
+    """Raise :class:`_Timeout` after ``seconds`` (main thread with SIGALRM only)."""
+    usable = (
+        seconds is not None
+        and hasattr(_signal, "setitimer")
+        and threading.current_thread() is threading.main_thread()
+    )
+    if not usable:
+        yield
+        return
+
+    def handler(signum, frame):
+        raise _Timeout
+
+    old = _signal.signal(_signal.SIGALRM, handler)
+    _signal.setitimer(_signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        _signal.setitimer(_signal.ITIMER_REAL, 0)
+        _signal.signal(_signal.SIGALRM, old)
+
+
+def _rational_numbers_only(expr: sp.Expr) -> bool:
+    """True for a rational function of symbols with rational coefficients."""
+    if any(not a.is_Rational for a in expr.atoms(sp.Number)):
+        return False
+    for p in expr.atoms(sp.Pow):
+        if not p.exp.is_Integer or p.base.is_number:
+            return False
+    return not any(isinstance(a, sp.NumberSymbol) for a in expr.atoms(sp.NumberSymbol))
+
+
+def _independent(exprs) -> tuple[list[sp.Expr], dict]:
+    """Replace pi by a symbol (transcendental) and each positive p with fractional powers by P**L."""
+    fwd: dict = {sp.pi: sp.Dummy("pi", positive=True)}
+    back: dict = {fwd[sp.pi]: sp.pi}
+    lcm: dict = {}
+    for e in exprs:
+        for p in e.atoms(sp.Pow):
+            if isinstance(p.base, sp.Symbol) and p.base.is_positive and p.exp.is_Rational and p.exp.q != 1:
+                lcm[p.base] = math.lcm(lcm.get(p.base, 1), int(p.exp.q))
+    for x, n in lcm.items():
+        P = sp.Dummy(x.name, positive=True)
+        fwd[x] = P**n
+        back[P] = x ** sp.Rational(1, n)
+    return [e.xreplace(fwd) for e in exprs], back
+
+
+def _symbolic(user: sp.Expr, ref: sp.Expr) -> dict:
+    """Exact comparison: ``decided``, ``zero``, ``difference`` and ``factor`` (or None)."""
+    (u, r), back = _independent([user, ref])
+    diff = sp.cancel(sp.together(u - r))
+    result = {"decided": False, "zero": False, "difference": None, "factor": None}
+    if diff == 0:
+        result.update(decided=True, zero=True, difference=sp.S.Zero)
+        return result
+    if _rational_numbers_only(diff):  # a nonzero rational function: proved different
+        result.update(decided=True, difference=sp.factor(diff).xreplace(back))
+    else:  # radicals of sums or irrational numbers left: simplify, else the numbers decide
+        shown = sp.simplify(diff.xreplace(back))
+        if shown == 0:
+            result.update(decided=True, zero=True, difference=sp.S.Zero)
+            return result
+        result["difference"] = shown
+    if r != 0:
+        ratio = sp.cancel(sp.together(u / r)).xreplace(back)
+        if not ratio.free_symbols and ratio not in (0, 1):
+            result["factor"] = ratio
+    return result
+
+
+def _sample(symbols: list[sp.Symbol], model: Model, rng: np.random.Generator) -> dict:
+    vals = {}
+    for x in symbols:
+        name = x.name
+        if name == "s":  # on the imaginary axis: the frequency response
+            w = math.exp(rng.uniform(math.log(0.1), math.log(1000.0)))
+            vals[x] = sp.I * sp.Float(w, 30)
+        elif name in model.ranges:
+            lo, hi = model.ranges[name]
+            vals[x] = sp.Float(math.exp(rng.uniform(math.log(lo), math.log(hi))), 30)
+        else:  # signal values and their derivatives
+            vals[x] = sp.Float(rng.uniform(-1.0, 1.0), 30)
+    return vals
+
+
+def _numeric(user: sp.Expr, ref: sp.Expr, model: Model, points: int, seed: int) -> float | None:
+    """Max relative difference |u - r| / max(|u|, |r|) at seeded random points (30 digits)."""
+    rng = np.random.default_rng(seed)
+    symbols = sorted(user.free_symbols | ref.free_symbols, key=lambda x: x.name)
+    worst = 0.0
+    for _ in range(points):
+        vals = _sample(symbols, model, rng)
+        u = complex(user.evalf(30, subs=vals))
+        r = complex(ref.evalf(30, subs=vals))
+        if not (math.isfinite(abs(u)) and math.isfinite(abs(r))):
+            return None
+        scale = max(abs(u), abs(r))
+        worst = max(worst, abs(u - r) / scale if scale > 0 else 0.0)
+    return float(worst)
+
+
+def _json_number(x: sp.Expr):
+    if x.is_Integer:
+        return int(x)
+    v = complex(x.evalf(17))
+    return v.real if v.imag == 0 else str(x)
+
+
+def check(
+    key: str,
+    text: str,
+    model: Model = QUARTER,
+    *,
+    points: int = DEFAULT_POINTS,
+    seed: int = DEFAULT_SEED,
+    time_limit: float | None = TIME_LIMIT,
+) -> dict:
+    """Check a formula against a quantity of the model.
+
+    Parameters
+    ----------
+    key : str
+        A key of :func:`quantities`, e.g. ``"zk/zr"``, ``"eom.zk"``, ``"M[1,1]"``.
+    text : str
+        The formula (Python syntax, parsed by :func:`qcar_sym.formula.parser.parse`).
+    model : Model
+        The model (default: the quarter car).
+    points, seed : int
+        Random physical parameter points of the numeric check and the seed of
+        ``numpy.random.default_rng``.
+    time_limit : float or None
+        Seconds for the symbolic decision; past it the numeric check decides alone.
+
+    Returns
+    -------
+    dict
+        ``equal`` (bool, exact equality), ``proof`` (``"symbolic"`` or ``"numeric"``),
+        ``dimensionally_consistent`` with ``first_inconsistent_term``, ``term_dimension``
+        and ``expected_dimension`` (null when consistent), ``difference`` (yours minus the
+        model's, simplified, as text), ``numeric_check`` (max relative difference),
+        ``numeric_points``, ``numeric_seed``, and ``constant_factor`` only when yours is a
+        constant multiple (other than 1) of the model's.
+
+    Raises
+    ------
+    ValueError
+        Unknown quantity, or a formula refused by the parser (one-line message).
+
+    Examples
+    --------
+    >>> r = check("zk/zr", "k2*(k1 + cs*s)/(m1*m2*s**4 + (m1 + m2)*cs*s**3"
+    ...           " + (k2*m1 + (m1 + m2)*k1)*s**2 + k2*cs*s + k2*k1)")
+    >>> r["equal"], r["proof"], r["dimensionally_consistent"], r["difference"]
+    (True, 'symbolic', True, '0')
+    >>> r = check("eom.zk", "fa - k1*(zk - zp) - cs*(zk_d - zp_d) - m1*zk_dd")
+    >>> r["equal"], r["constant_factor"]
+    (False, -1)
+    """
+    table = quantities(model)
+    if key not in table:
+        examples = ", ".join(k for k in ("zk/zr", "eom.zk", "M[1,1]", "var.body_acc") if k in table)
+        raise InputError(f"unknown quantity {key!r}; run 'check --list' for the keys (e.g. {examples})")
+    q = table[key]
+    formula = parse(text, q.names)
+    dims = check_dimensions(formula, q.dimension)
+    ident = model.identities()
+    user = formula.expr.xreplace(ident)
+    ref = sp.sympify(q.reference()).xreplace(ident)  # a SymPy object of the derivation
+
+    try:
+        with _time_limit(time_limit):
+            sym_result = _symbolic(user, ref)
+    except (_Timeout, RecursionError):
+        sym_result = {"decided": False, "zero": False, "difference": None, "factor": None}
+    numeric = _numeric(user, ref, model, points, seed)
+    if sym_result["decided"]:
+        same, proof = sym_result["zero"], "symbolic"
+    else:
+        same, proof = numeric is not None and numeric <= NUMERIC_TOLERANCE, "numeric"
+    difference = sym_result["difference"]
+    if difference is None:
+        difference = user - ref
+    out = {
+        "model": model.name,
+        "quantity": key,
+        "expression": text,
+        "equal": bool(same and dims.consistent),
+        "proof": proof,
+        "dimensionally_consistent": dims.consistent,
+        "first_inconsistent_term": dims.term,
+        "term_dimension": None if dims.consistent else format_dimension(dims.term_dimension),
+        "expected_dimension": None if dims.consistent else format_dimension(dims.expected_dimension),
+        "quantity_dimension": format_dimension(q.dimension),
+        "difference": sp.sstr(difference),
+        "numeric_check": numeric,
+        "numeric_points": points,
+        "numeric_seed": seed,
+    }
+    if sym_result["factor"] is not None:
+        out["constant_factor"] = _json_number(sym_result["factor"])
+    return out
+
+
+def formula_text(expr: sp.Expr) -> str:
+    """A SymPy expression of the derivation's signals as the text a formula is written in.
+
+    ``zk(t)`` becomes ``zk``, its derivatives ``zk_d`` and ``zk_dd``; the text parses with
+    :func:`qcar_sym.formula.parser.parse`, so what the paper prints (:mod:`qcar_sym.paper.printed`) goes
+    through the same engine as anyone's formula (the errata notebook does this).
+
+    Examples
+    --------
+    >>> from qcar_sym.paper import printed
+    >>> formula_text(printed.eq1()[0])  # the body line of eq. 1 as printed
+    '-cs*zk_d + cs*zp_d - fa + k1*zk - k1*zp + m1*zk_dd'
+    """
+    expr = sp.sympify(expr)
+    subs = {}
+    for d in expr.atoms(sp.Derivative):
+        ((f, order),) = d.variable_count
+        subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, int(order)))
+    expr = expr.xreplace(subs)
+    expr = expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)})
+    return sp.sstr(expr)
+
+
+def verdict_text(result: dict) -> str:
+    """A short human verdict of a :func:`check` result (the text mode of ``check``).
+
+    Parameters
+    ----------
+    result : dict
+        What :func:`check` returned.
+
+    Returns
+    -------
+    str
+        A few lines: the verdict, dimensions, a constant factor, the difference, the numeric check.
+
+    Examples
+    --------
+    >>> print(verdict_text(check("K[2,2]", "k2")))
+    K[2,2]: NOT equal to the model's (symbolic decision)
+      dimensionally consistent [kg s^-2]
+      difference (yours - model's): -k1
+      numeric check: max relative difference ... at 16 random parameter points (seed 0)
+    """
+    key = result["quantity"]
+    if result["equal"]:
+        head = f"{key}: equal to the model's ({result['proof']} proof)"
+    else:
+        head = f"{key}: NOT equal to the model's ({result['proof']} decision)"
+    lines = [head]
+    if not result["dimensionally_consistent"]:
+        lines.append(
+            f"  dimensionally inconsistent: term {result['first_inconsistent_term']} has "
+            f"[{result['term_dimension']}] where [{result['expected_dimension']}] is required"
+        )
+    else:
+        lines.append(f"  dimensionally consistent [{result['quantity_dimension']}]")
+    if "constant_factor" in result:
+        lines.append(f"  yours is {result['constant_factor']} times the model's (equality is exact)")
+    if not result["equal"] and result["difference"] != "0":
+        lines.append(f"  difference (yours - model's): {result['difference']}")
+    n = result["numeric_check"]
+    shown = "not finite" if n is None else f"{n:.3g}"
+    lines.append(
+        f"  numeric check: max relative difference {shown} at {result['numeric_points']} "
+        f"random parameter points (seed {result['numeric_seed']})"
+    )
+    return "\n".join(lines)

@@ -1,0 +1,65 @@
+"""Figures of the linear analysis (Figs. 2-4 and the sensitivity sweeps).
+
+Each function draws on a given matplotlib Axes and returns the numbers it drew, so
+notebooks can print a summary next to every figure.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from qcar_sym.analysis import frequency, linear, modal
+from qcar_sym.models.params import QuarterCar
+
+__all__ = ["bode_magnitude", "mode_shape", "pole_map", "sweep_lines"]
+
+
+def pole_map(ax, car: QuarterCar, label: str = "poles") -> np.ndarray:
+    """Fig. 2: poles in the complex plane [rad/s]."""
+    p = linear.poles(car)
+    _ = ax.plot(p.real, p.imag, "x", ms=9, mew=2, label=label)
+    ax.axvline(0, color="0.6", lw=0.8)
+    ax.set_xlabel("Re(p) [rad/s]")
+    ax.set_ylabel("Im(p) [rad/s]")
+    ax.grid(True, alpha=0.3)
+    return p
+
+
+def mode_shape(ax, car: QuarterCar, mode: int = 1) -> np.ndarray:
+    """Fig. 3: the undamped mode shape (body and wheel amplitude), mass-normalised."""
+    _, u = linear.modes(car)
+    v = u[:, mode - 1]
+    _ = ax.plot([0, 1], v, "o-", lw=2)
+    ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xticks([0, 1], ["body zk", "wheel zp"])
+    ax.set_ylabel("amplitude [kg^-1/2]")
+    ax.set_title(f"mode {mode}")
+    ax.grid(True, alpha=0.3)
+    return v
+
+
+def bode_magnitude(ax, car: QuarterCar, key: str, w=None, label=None) -> tuple[np.ndarray, np.ndarray]:
+    """Fig. 4: |H(jw)| of ``key`` over 0.1-200 rad/s on log axes."""
+    w = np.geomspace(0.1, 200, 800) if w is None else np.asarray(w)
+    mag, _ = frequency.frequency_response(car, key, w)
+    _ = ax.loglog(w, mag, label=label or key)
+    ax.set_xlabel("w [rad/s]")
+    ax.grid(True, which="both", alpha=0.3)
+    return w, mag
+
+
+def sweep_lines(ax, result: dict, quantity: str, name: str, modes=(1, 2)) -> None:
+    """Relative change [%] of ``quantity`` ('w', 'wn' or 'zeta') per mode in a sweep."""
+    base = result[quantity][len(result["factor"]) // 2]
+    for m in modes:
+        i = m - 1
+        label = name if len(modes) == 1 else f"{name}: mode {m}"
+        _ = ax.plot(100 * (result["factor"] - 1), 100 * (result[quantity][:, i] / base[i] - 1), label=label)
+    ax.set_xlabel("parameter change [%]")
+    ax.set_ylabel(f"change of {quantity} [%]")
+    ax.grid(True, alpha=0.3)
+
+
+def damping_summary(car: QuarterCar) -> list[tuple[int, float, float, float]]:
+    """(mode, wn, zeta, wd) rows used in the captions of the pole figures."""
+    return [(r.mode, r.wn, r.zeta, r.wd) for r in modal.modal_damping(car)]

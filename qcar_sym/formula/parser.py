@@ -1,0 +1,586 @@
+"""A whitelist parser for formulas a user types, and a term-by-term dimension check.
+
+The text is read with Python's :mod:`ast` (``mode="eval"``) and the syntax tree is
+walked node by node: only numbers, the names the caller allows, ``pi``, ``sqrt(...)``,
+``+ - * / **``, unary minus and parentheses are accepted; everything else (calls,
+attribute access, subscripts, lambdas, comprehensions, ...) is refused with a one-line
+:class:`FormulaError`.  Nothing of the text is ever evaluated, sympified or handed to
+``parse_expr``: the SymPy expression is built here from the checked tree.
+
+Sizes are bounded so that no input can hang the parser or what follows it: the length
+of the text, the nesting depth, the size of integer literals, each exponent (a constant
+rational number ``p/q`` with ``|p|, q <= MAX_EXPONENT``), the product of nested
+exponents, and a bound on the polynomial degree of the result.
+
+:func:`check_dimensions` walks the same tree with the dimension of every name (SI base
+dimensions kg, m, s as in :mod:`qcar_sym.formula.dimensions`): every sum must add terms of one
+dimension, and the whole formula must have the dimension the caller expects.  The first
+offending additive term is named as the user typed it.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from collections import Counter
+from collections.abc import Mapping
+from dataclasses import dataclass
+from fractions import Fraction
+
+import sympy as sp
+
+from qcar_sym.errors import InputError
+
+from .dimensions import Dim, format_dimension
+
+__all__ = [
+    "BUILTINS",
+    "MAX_DEGREE",
+    "MAX_DEPTH",
+    "MAX_DIGITS",
+    "MAX_EXPONENT",
+    "MAX_LENGTH",
+    "MAX_POWER_PRODUCT",
+    "DimensionReport",
+    "Formula",
+    "FormulaError",
+    "Name",
+    "check_dimensions",
+    "dim",
+    "parse",
+]
+
+#: Longest accepted formula (characters).
+MAX_LENGTH = 2000
+#: Deepest accepted nesting of the syntax tree.
+MAX_DEPTH = 100
+#: Most digits of an integer literal.
+MAX_DIGITS = 50
+#: Largest |numerator| and denominator of an exponent ``p/q``.
+MAX_EXPONENT = 32
+#: Largest product of the exponents of nested powers (``((x**a)**b)**c``: a*b*c).
+MAX_POWER_PRODUCT = 256
+#: Largest bound on the polynomial degree of the formula (numerator plus denominator).
+MAX_DEGREE = 64
+#: Names every formula may use besides the caller's: the constant and the one function.
+BUILTINS = ("pi", "sqrt")
+
+_ZERO: Dim = (Fraction(0),) * 3
+#: The dimension of the number 0 (and of anything times 0): it fits every sum.
+_ANY = "any"
+
+
+class FormulaError(InputError):
+    """A formula that is refused; the message is one line and says what to change."""
+
+
+def dim(kg=0, m=0, s=0) -> Dim:
+    """A dimension as a tuple of exponents of (kg, m, s).
+
+    Parameters
+    ----------
+    kg, m, s : int or Fraction
+        Exponents of the SI base units.
+
+    Returns
+    -------
+    Dim
+        A tuple of three fractions, as :mod:`qcar_sym.formula.dimensions` uses.
+
+    Examples
+    --------
+    >>> from qcar_sym.formula.dimensions import format_dimension
+    >>> format_dimension(dim(1, 1, -2))
+    'kg m s^-2'
+    """
+    return (Fraction(kg), Fraction(m), Fraction(s))
+
+
+@dataclass(frozen=True)
+class Name:
+    """A name a formula may use: its SymPy symbol, its dimension and its meaning."""
+
+    symbol: sp.Expr
+    dimension: Dim
+    meaning: str = ""
+
+
+@dataclass(frozen=True)
+class Formula:
+    """A parsed formula: the text (on one line), the checked syntax tree and the SymPy expression."""
+
+    text: str
+    tree: ast.expr
+    expr: sp.Expr
+    names: Mapping[str, Name]
+
+
+@dataclass(frozen=True)
+class DimensionReport:
+    """Result of :func:`check_dimensions`.
+
+    ``consistent`` is true when every sum adds terms of one dimension and the formula has
+    the expected dimension.  Otherwise ``term`` is the first offending additive term (as
+    typed), ``term_dimension`` its dimension and ``expected_dimension`` the one it needs.
+    """
+
+    consistent: bool
+    dimension: Dim | None
+    term: str | None = None
+    term_dimension: Dim | None = None
+    expected_dimension: Dim | None = None
+
+    def message(self) -> str:
+        """One line: ``'dimensionally consistent'`` or what is wrong.
+
+        Examples
+        --------
+        >>> import sympy as sp
+        >>> names = {"k": Name(sp.Symbol("k"), dim(1, 0, -2)), "m": Name(sp.Symbol("m"), dim(1))}
+        >>> check_dimensions(parse("k + m", names)).message()
+        'dimensionally inconsistent: term m has [kg] where [kg s^-2] is required'
+        """
+        if self.consistent:
+            return "dimensionally consistent"
+        return (
+            f"dimensionally inconsistent: term {self.term} has "
+            f"[{format_dimension(self.term_dimension)}] where "
+            f"[{format_dimension(self.expected_dimension)}] is required"
+        )
+
+
+# ---------------------------------------------------------------- parsing
+
+_CONSTRUCTS = {
+    ast.Attribute: "attribute access (.)",
+    ast.Subscript: "subscripts ([...])",
+    ast.Lambda: "lambda",
+    ast.ListComp: "comprehensions",
+    ast.SetComp: "comprehensions",
+    ast.DictComp: "comprehensions",
+    ast.GeneratorExp: "comprehensions",
+    ast.Tuple: "tuples (a comma)",
+    ast.List: "lists",
+    ast.Set: "sets",
+    ast.Dict: "dicts",
+    ast.IfExp: "conditional expressions (if/else)",
+    ast.Compare: "comparisons (write an equation as lhs - rhs)",
+    ast.BoolOp: "and/or",
+    ast.NamedExpr: "assignments (:=)",
+    ast.Starred: "starred arguments",
+    ast.JoinedStr: "strings",
+    ast.Await: "await",
+    ast.Slice: "slices",
+}
+_OPERATORS = {
+    ast.FloorDiv: "//",
+    ast.Mod: "%",
+    ast.MatMult: "@",
+    ast.LShift: "<<",
+    ast.RShift: ">>",
+    ast.BitOr: "|",
+    ast.BitAnd: "&",
+    ast.BitXor: "^",
+}
+_ALLOWED = "numbers, names, + - * / **, parentheses and sqrt(...)"
+
+
+def _allowed_names(names: Mapping[str, Name]) -> str:
+    return ", ".join([*sorted(names), *BUILTINS])
+
+
+def _refuse(node: ast.AST, what: str) -> FormulaError:
+    col = getattr(node, "col_offset", None)
+    where = f" (column {col + 1})" if col is not None else ""
+    return FormulaError(f"{what}: not allowed in a formula{where}; use only {_ALLOWED}")
+
+
+def _number(node: ast.Constant) -> sp.Rational:
+    v = node.value
+    if isinstance(v, bool) or not isinstance(v, int | float):
+        raise _refuse(node, f"the constant {v!r}")
+    if isinstance(v, int):
+        if len(str(abs(v))) > MAX_DIGITS:
+            raise FormulaError(f"integer literal with more than {MAX_DIGITS} digits")
+        return sp.Integer(v)
+    if not math.isfinite(v):
+        raise FormulaError(f"the number {v!r} is not finite")
+    return sp.Rational(repr(v))  # exact decimal value as typed: 0.1 -> 1/10
+
+
+def _check_fraction(x: Fraction) -> Fraction:
+    if abs(x.numerator) > 10**6 or x.denominator > 10**6:
+        raise FormulaError("exponent arithmetic gives too large numbers")
+    return x
+
+
+def _exponent(node: ast.expr, depth: int = 0) -> Fraction:
+    """A constant exponent as an exact fraction (numbers and + - * / ** only, bounded)."""
+    if depth > 8:
+        raise FormulaError("exponent nested too deeply")
+    if isinstance(node, ast.Constant):
+        v = node.value
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise _refuse(node, f"the constant {v!r}")
+        if isinstance(v, float) and not math.isfinite(v):
+            raise FormulaError(f"the exponent {v!r} is not finite")
+        if isinstance(v, int) and len(str(abs(v))) > MAX_DIGITS:
+            raise FormulaError(f"integer literal with more than {MAX_DIGITS} digits")
+        return _check_fraction(Fraction(repr(v)) if isinstance(v, float) else Fraction(v))
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+        x = _exponent(node.operand, depth + 1)
+        return -x if isinstance(node.op, ast.USub) else x
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add | ast.Sub | ast.Mult | ast.Div | ast.Pow):
+        a = _exponent(node.left, depth + 1)
+        b = _exponent(node.right, depth + 1)
+        if isinstance(node.op, ast.Add):
+            return _check_fraction(a + b)
+        if isinstance(node.op, ast.Sub):
+            return _check_fraction(a - b)
+        if isinstance(node.op, ast.Mult):
+            return _check_fraction(a * b)
+        if isinstance(node.op, ast.Div):
+            if b == 0:
+                raise FormulaError("division by zero in an exponent")
+            return _check_fraction(a / b)
+        if b.denominator != 1 or abs(b) > MAX_EXPONENT:
+            raise FormulaError(
+                f"exponent {b} in an exponent is not allowed: it must be an integer of at most {MAX_EXPONENT}"
+            )
+        if a == 0 and b < 0:
+            raise FormulaError("division by zero in an exponent")
+        return _check_fraction(a ** int(b))
+    raise FormulaError(
+        "an exponent must be a constant number such as 2, -1 or (1/2) "
+        f"(column {getattr(node, 'col_offset', 0) + 1})"
+    )
+
+
+def _check_exponent(e: Fraction) -> Fraction:
+    if abs(e.numerator) > MAX_EXPONENT or e.denominator > MAX_EXPONENT:
+        raise FormulaError(
+            f"exponent {e} is too large: exponents are rational numbers p/q with |p| and q at most "
+            f"{MAX_EXPONENT}"
+        )
+    return e
+
+
+class _Builder:
+    def __init__(self, names: Mapping[str, Name]):
+        self.names = names
+
+    def build(self, node: ast.expr, depth: int = 0, power: int = 1) -> tuple[sp.Expr, int]:
+        """(SymPy expression, bound on its polynomial degree) of a checked node."""
+        if depth > MAX_DEPTH:
+            raise FormulaError(f"formula nested too deeply (more than {MAX_DEPTH} levels)")
+        if isinstance(node, ast.Constant):
+            return _number(node), 0
+        if isinstance(node, ast.Name):
+            if node.id in self.names:
+                return self.names[node.id].symbol, 1
+            if node.id == "pi":
+                return sp.pi, 0
+            if node.id == "sqrt":
+                raise FormulaError("sqrt is a function: write sqrt(x)")
+            raise FormulaError(f"unknown name {node.id!r}; allowed names: {_allowed_names(self.names)}")
+        if isinstance(node, ast.UnaryOp):
+            if not isinstance(node.op, ast.USub | ast.UAdd):
+                op = "not" if isinstance(node.op, ast.Not) else "~"
+                raise _refuse(node, f"the operator {op!r}")
+            x, d = self.build(node.operand, depth + 1, power)
+            return (-x if isinstance(node.op, ast.USub) else x), d
+        if isinstance(node, ast.BinOp):
+            return self._binop(node, depth, power)
+        if isinstance(node, ast.Call):
+            return self._call(node, depth, power)
+        what = _CONSTRUCTS.get(type(node), type(node).__name__)
+        raise _refuse(node, what)
+
+    def _binop(self, node: ast.BinOp, depth: int, power: int) -> tuple[sp.Expr, int]:
+        op = node.op
+        if type(op) in _OPERATORS:
+            if isinstance(op, ast.BitXor):
+                raise FormulaError("'^' is not a power here: write ** (e.g. s**2 instead of s^2)")
+            raise _refuse(node, f"the operator {_OPERATORS[type(op)]!r}")
+        if isinstance(op, ast.Pow):
+            e = _check_exponent(_exponent(node.right))
+            total = power * max(1, abs(e.numerator))
+            if total > MAX_POWER_PRODUCT:
+                raise FormulaError(
+                    f"nested exponents multiply to {total}, more than {MAX_POWER_PRODUCT}: formula too large"
+                )
+            base, d = self.build(node.left, depth + 1, total)
+            if base == 0 and e < 0:
+                raise FormulaError("division by zero (0 to a negative power)")
+            return base ** sp.Rational(e.numerator, e.denominator), math.ceil(d * abs(e))
+        a, da = self.build(node.left, depth + 1, power)
+        b, db = self.build(node.right, depth + 1, power)
+        if isinstance(op, ast.Add):
+            return a + b, max(da, db)
+        if isinstance(op, ast.Sub):
+            return a - b, max(da, db)
+        if isinstance(op, ast.Mult):
+            return a * b, da + db
+        if isinstance(op, ast.Div):
+            if b == 0:
+                raise FormulaError("division by zero")
+            return a / b, da + db
+        raise _refuse(node, f"the operator {type(op).__name__}")
+
+    def _call(self, node: ast.Call, depth: int, power: int) -> tuple[sp.Expr, int]:
+        if not (isinstance(node.func, ast.Name) and node.func.id == "sqrt"):
+            raise _refuse(node, "a function call other than sqrt(...)")
+        if len(node.args) != 1 or node.keywords or isinstance(node.args[0], ast.Starred):
+            raise FormulaError("sqrt takes exactly one argument: sqrt(x)")
+        x, d = self.build(node.args[0], depth + 1, power)
+        return sp.sqrt(x), math.ceil(d / 2)
+
+
+def parse(text: str, names: Mapping[str, Name]) -> Formula:
+    """Parse a formula over a whitelist of names into a SymPy expression (never evaluated).
+
+    Parameters
+    ----------
+    text : str
+        The formula in Python syntax, e.g. ``"k2*(k1 + cs*s)/(m1*m2*s**4 + 1)"``.
+    names : mapping of str to Name
+        The names the formula may use (``pi`` and ``sqrt`` are always allowed).
+
+    Returns
+    -------
+    Formula
+        The text, the checked tree and the SymPy expression.
+
+    Raises
+    ------
+    FormulaError
+        A one-line message for anything outside the whitelist or the size limits.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> names = {"x": Name(x, dim(0, 1, 0))}
+    >>> parse("2*x**2 - x/4 + sqrt(pi)", names).expr == 2 * x**2 - x / 4 + sp.sqrt(sp.pi)
+    True
+    >>> parse("x^2", names)
+    Traceback (most recent call last):
+    ...
+    qcar_sym.formula.parser.FormulaError: '^' is not a power here: write ** (e.g. s**2 instead of s^2)
+    >>> parse("__import__('os')", names)
+    Traceback (most recent call last):
+    ...
+    qcar_sym.formula.parser.FormulaError: a function call other than sqrt(...): not allowed in a formula (column 1); use only numbers, names, + - * / **, parentheses and sqrt(...)
+    """
+    if not isinstance(text, str):
+        raise FormulaError(f"a formula must be text, got {type(text).__name__}")
+    if len(text) > MAX_LENGTH:
+        raise FormulaError(f"formula too long: {len(text)} characters, at most {MAX_LENGTH}")
+    if not text.isascii():
+        bad = next(c for c in text if not c.isascii())
+        raise FormulaError(f"non-ASCII character {bad!r}: write formulas in plain ASCII (e.g. pi, sqrt)")
+    if not text.strip():
+        raise FormulaError("empty formula")
+    if "^" in text:
+        raise FormulaError("'^' is not a power here: write ** (e.g. s**2 instead of s^2)")
+    if "#" in text:
+        raise FormulaError("comments (#) are not allowed in a formula")
+    text = " ".join(text.split())  # one line: a formula pasted over several lines reads as one
+    try:
+        tree = ast.parse(text, mode="eval").body
+    except SyntaxError as exc:
+        if "=" in text:
+            raise FormulaError("write an equation as one expression lhs - rhs, without '='") from None
+        col = f" at column {exc.offset}" if exc.offset else ""
+        raise FormulaError(f"not a valid formula{col}: {exc.msg} (write products with *, e.g. 2*s)") from None
+    except (RecursionError, MemoryError, ValueError):
+        raise FormulaError("formula too complex to read") from None
+    try:
+        expr, degree = _Builder(names).build(tree)
+    except RecursionError:
+        raise FormulaError("formula too complex to read") from None
+    if degree > MAX_DEGREE:
+        raise FormulaError(f"formula too large: its degree may reach {degree}, at most {MAX_DEGREE}")
+    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise FormulaError("the formula is undefined (it divides by zero)")
+    return Formula(text=text, tree=tree, expr=expr, names=names)
+
+
+# ---------------------------------------------------------------- dimensions
+
+
+def _is_sum(node: ast.expr) -> bool:
+    return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add | ast.Sub)
+
+
+def _terms(node: ast.expr) -> list[ast.expr]:
+    """The additive terms of a node, in typed order, through nested sums and unary signs."""
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        if _is_sum(n):
+            stack += [n.right, n.left]
+        elif isinstance(n, ast.UnaryOp) and _is_sum(_strip_signs(n)):
+            stack.append(_strip_signs(n))
+        else:
+            out.append(n)
+    return out
+
+
+def _strip_signs(node: ast.expr) -> ast.expr:
+    while isinstance(node, ast.UnaryOp):
+        node = node.operand
+    return node
+
+
+def _factors(node: ast.expr) -> list[tuple[ast.expr, int]]:
+    """The factors of a product/quotient with exponent +1 (numerator) or -1 (denominator)."""
+    out, stack = [], [(node, 1)]
+    while stack:
+        n, sign = stack.pop()
+        if isinstance(n, ast.BinOp) and isinstance(n.op, ast.Mult):
+            stack += [(n.right, sign), (n.left, sign)]
+        elif isinstance(n, ast.BinOp) and isinstance(n.op, ast.Div):
+            stack += [(n.right, -sign), (n.left, sign)]
+        else:
+            out.append((n, sign))
+    return out
+
+
+def _scale(d: Dim, k: Fraction) -> Dim:
+    return tuple(k * x for x in d)
+
+
+def _plus(a: Dim, b: Dim, k: int | Fraction = 1) -> Dim:
+    return tuple(x + k * y for x, y in zip(a, b, strict=True))
+
+
+class _Dimensions:
+    def __init__(self, formula: Formula):
+        self.formula = formula
+        self.memo: dict[int, Dim | None] = {}
+
+    def text(self, node: ast.expr) -> str:
+        seg = ast.get_source_segment(self.formula.text, node)
+        return " ".join((seg or ast.unparse(node)).split())
+
+    def free(self, node: ast.expr) -> Dim | None:
+        """Dimension of a node, or None when a sum inside it mixes dimensions."""
+        key = id(node)
+        if key not in self.memo:
+            self.memo[key] = self._free(node)
+        return self.memo[key]
+
+    def _free(self, node: ast.expr):
+        if isinstance(node, ast.Constant):
+            return _ANY if node.value == 0 else _ZERO
+        if isinstance(node, ast.Name):
+            n = self.formula.names.get(node.id)
+            return _ZERO if n is None else n.dimension  # pi
+        if isinstance(node, ast.UnaryOp):
+            return self.free(node.operand)
+        if isinstance(node, ast.Call):  # sqrt
+            d = self.free(node.args[0])
+            return d if d is None or d is _ANY else _scale(d, Fraction(1, 2))
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+            d = self.free(node.left)
+            e = _exponent(node.right)
+            if d is None or d is _ANY:
+                return d
+            return _scale(d, e)
+        terms = _terms(node)
+        if len(terms) > 1:
+            dims = [self.free(t) for t in terms]
+            if any(d is None for d in dims):
+                return None
+            known = {d for d in dims if d is not _ANY}
+            if len(known) > 1:
+                return None
+            return known.pop() if known else _ANY
+        total = _ZERO
+        factors = _factors(node)
+        for f, _ in factors:  # a zero factor: zero has every dimension
+            if self.free(f) is _ANY:
+                return None if any(self.free(g) is None for g, _ in factors) else _ANY
+        for f, sign in factors:
+            d = self.free(f)
+            if d is None:
+                return None
+            total = _plus(total, d, sign)
+        return total
+
+    def locate(self, node: ast.expr, expected: Dim | None):
+        """(term, its dimension, expected dimension) of the first offending term, or None."""
+        terms = _terms(node)
+        if len(terms) == 1:
+            return self._locate_in_term(node, expected)
+        if expected is None:  # an inner sum: the dimension most of its terms have
+            dims = [d for t in terms if (d := self.free(t)) is not None and d is not _ANY]
+            if dims:
+                counts = Counter(dims)
+                top = max(counts.values())
+                expected = next(d for d in dims if counts[d] == top)
+        for t in terms:
+            d = self.free(t)
+            if d is None:
+                return self._locate_in_term(t, expected)
+            if expected is not None and d is not _ANY and d != expected:
+                return t, d, expected
+        return None
+
+    def _locate_in_term(self, node: ast.expr, expected: Dim | None):
+        d = self.free(node)
+        if d is not None:
+            return None if expected is None or d is _ANY or d == expected else (node, d, expected)
+        if isinstance(node, ast.UnaryOp):
+            return self.locate(node.operand, expected)
+        if isinstance(node, ast.Call):
+            return self.locate(node.args[0], None if expected is None else _scale(expected, Fraction(2)))
+        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+            e = _exponent(node.right)
+            return self.locate(node.left, None if expected is None or e == 0 else _scale(expected, 1 / e))
+        factors = _factors(node)
+        bad = next(i for i, (f, _) in enumerate(factors) if self.free(f) is None)
+        others = [(self.free(f), sign) for i, (f, sign) in enumerate(factors) if i != bad]
+        target = None
+        if expected is not None and all(d is not None and d is not _ANY for d, _ in others):
+            rest = _ZERO
+            for d, sign in others:
+                rest = _plus(rest, d, sign)
+            target = _scale(_plus(expected, rest, -1), Fraction(factors[bad][1]))
+        return self.locate(factors[bad][0], target)
+
+
+def check_dimensions(formula: Formula, expected: Dim | None = None) -> DimensionReport:
+    """Check that every sum in a formula adds terms of one dimension (and the total's).
+
+    Parameters
+    ----------
+    formula : Formula
+        A formula from :func:`parse` (its names carry the dimensions).
+    expected : Dim, optional
+        The dimension the whole formula must have; ``None`` checks homogeneity only.
+
+    Returns
+    -------
+    DimensionReport
+        Consistency, the formula's dimension and the first offending additive term.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> names = {"k": Name(sp.Symbol("k"), dim(1, 0, -2)), "c": Name(sp.Symbol("c"), dim(1, 0, -1)),
+    ...          "s": Name(sp.Symbol("s"), dim(0, 0, -1))}
+    >>> check_dimensions(parse("k + c*s", names), dim(1, 0, -2)).consistent
+    True
+    >>> r = check_dimensions(parse("(k*c*s + k)/(k + c*s)", names), dim())
+    >>> r.consistent, r.term, format_dimension(r.term_dimension), format_dimension(r.expected_dimension)
+    (False, 'k*c*s', 'kg^2 s^-4', 'kg s^-2')
+    """
+    walker = _Dimensions(formula)
+    found = walker.locate(formula.tree, expected)
+    total = walker.free(formula.tree)
+    if found is None:
+        return DimensionReport(True, expected if total is _ANY else total)
+    term, d, e = found
+    return DimensionReport(False, total, walker.text(term), d, e)

@@ -1,0 +1,189 @@
+"""Parameter sets of the quarter car (Tab. 1), validated on construction."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from qcar_sym.errors import InputError
+
+from .symbols import PARAMETERS, info
+
+__all__ = ["MAX_FILE_BYTES", "QuarterCar", "check_arrays", "check_parameter", "range_text"]
+
+#: Largest parameter file read [bytes] (a JSON object of five numbers is far smaller).
+MAX_FILE_BYTES = 1_000_000
+
+#: Allowed range of each parameter: (lower bound, lower bound inclusive?).
+_RANGES = {
+    "m1": (0.0, False),
+    "m2": (0.0, False),
+    "cs": (0.0, True),
+    "k1": (0.0, False),
+    "k2": (0.0, False),
+}
+
+
+def range_text(name: str) -> str:
+    """Allowed range of parameter ``name`` as text, e.g. ``"> 0 kg, finite"``."""
+    lo, inclusive = _RANGES[name]
+    return f"{'>=' if inclusive else '>'} {lo:g} {info(name).unit}, finite"
+
+
+_range_text = range_text
+
+
+_EXPECTED = "{" + ", ".join(f'"{n}": ..' for n in PARAMETERS) + "}"
+
+
+def _int_or_inf(text: str):
+    """JSON integers beyond float range become inf (then refused by the range check)."""
+    try:
+        v = int(text)
+    except ValueError:  # more digits than Python converts (sys.get_int_max_str_digits)
+        return -math.inf if text.startswith("-") else math.inf
+    try:
+        float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+    return v
+
+
+def check_parameter(name: str, value) -> float:
+    """``value`` as a float in the allowed range of parameter ``name`` (else :class:`InputError`)."""
+    return _check_scalar(name, value)
+
+
+def _check_scalar(name: str, value) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number ({_range_text(name)}), got {value!r}") from None
+    lo, inclusive = _RANGES[name]
+    ok = math.isfinite(x) and (x >= lo if inclusive else x > lo)
+    if not ok:
+        why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
+        raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
+    return x
+
+
+def check_arrays(**arrays) -> tuple[np.ndarray, ...]:
+    """Validate arrays of parameters (batch evaluation); returns them as float arrays.
+
+    Raises ``ValueError`` naming the first offending field and its allowed range.
+    """
+    out = []
+    for name in PARAMETERS:
+        if name not in arrays:
+            raise InputError(f"missing parameter {name!r}")
+        a = np.asarray(arrays[name], dtype=float)
+        lo, inclusive = _RANGES[name]
+        bad = ~np.isfinite(a) | ((a < lo) if inclusive else (a <= lo))
+        if np.any(bad):
+            first = float(a[bad].flat[0])
+            raise InputError(f"{name} = {first!r} is out of range: {name} must be {_range_text(name)}")
+        out.append(a)
+    extra = set(arrays) - set(PARAMETERS)
+    if extra:
+        raise InputError(f"unknown parameter(s) {sorted(extra)}; known: {', '.join(PARAMETERS)}")
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class QuarterCar:
+    """A passive quarter car in SI units (Tab. 1).
+
+    Parameters
+    ----------
+    m1 : float
+        Body (sprung) mass [kg], > 0.
+    m2 : float
+        Wheel (unsprung) mass [kg], > 0.
+    cs : float
+        Damping coefficient [N s/m], >= 0.
+    k1 : float
+        Suspension stiffness [N/m], > 0.
+    k2 : float
+        Tyre stiffness [N/m], > 0.
+    """
+
+    m1: float
+    m2: float
+    cs: float
+    k1: float
+    k2: float
+
+    def __post_init__(self) -> None:
+        for name in PARAMETERS:
+            object.__setattr__(self, name, _check_scalar(name, getattr(self, name)))
+
+    @classmethod
+    def paper(cls) -> QuarterCar:
+        """Tab. 1: m1 = 200 kg, m2 = 33 kg, cs = 1600 N s/m, k1 = 9000 N/m, k2 = 200000 N/m."""
+        return cls(m1=200.0, m2=33.0, cs=1600.0, k1=9000.0, k2=200000.0)
+
+    @classmethod
+    def from_mapping(cls, data: Mapping) -> QuarterCar:
+        """Build from a mapping with exactly the keys m1, m2, cs, k1, k2."""
+        if not isinstance(data, Mapping):
+            raise InputError(f"parameters must be a mapping of {', '.join(PARAMETERS)}")
+        missing = [n for n in PARAMETERS if n not in data]
+        extra = sorted(set(data) - set(PARAMETERS))
+        if missing:
+            raise InputError(f"missing parameter(s) {', '.join(missing)}")
+        if extra:
+            raise InputError(f"unknown parameter(s) {', '.join(extra)}; known: {', '.join(PARAMETERS)}")
+        for name in PARAMETERS:
+            if isinstance(data[name], bool) or not isinstance(data[name], int | float):
+                raise InputError(f"{name} must be a number ({_range_text(name)}), got {data[name]!r}")
+        return cls(**{n: data[n] for n in PARAMETERS})
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> QuarterCar:
+        """Read a JSON object ``{"m1": ..., "m2": ..., "cs": ..., "k1": ..., "k2": ...}``.
+
+        Every malformed file (unreadable, not UTF-8, not JSON, nested too deeply, wrong
+        keys or values, numbers beyond float range) raises one ``ValueError``.
+        """
+        if str(path) == "":
+            raise InputError("parameter file name is empty: give the path of a JSON file")
+        p = Path(path)
+        try:
+            with open(p, "rb") as fh:
+                raw = fh.read(MAX_FILE_BYTES + 1)
+            if len(raw) > MAX_FILE_BYTES:
+                raise InputError(
+                    f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
+                    f"(a JSON object {_EXPECTED})"
+                )
+            text = raw.decode("utf-8")
+        except OSError as exc:
+            raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
+        except UnicodeDecodeError:
+            raise InputError(f"parameter file {p.as_posix()} is not UTF-8 text (JSON expected)") from None
+        try:
+            data = json.loads(text, parse_int=_int_or_inf)
+        except json.JSONDecodeError as exc:
+            raise InputError(
+                f"parameter file {p.as_posix()} is not valid JSON: {exc.msg} (line {exc.lineno}); "
+                f"expected an object {_EXPECTED}"
+            ) from None
+        except RecursionError:
+            raise InputError(f"parameter file {p.as_posix()} is nested too deeply") from None
+        return cls.from_mapping(data)
+
+    def as_tuple(self) -> tuple[float, ...]:
+        """Values in :data:`qcar_sym.models.symbols.PARAMETERS` order (the kernel argument order)."""
+        return tuple(getattr(self, n) for n in PARAMETERS)
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+    def replace(self, **changes) -> QuarterCar:
+        """A copy with some parameters changed (validated again)."""
+        return replace(self, **changes)

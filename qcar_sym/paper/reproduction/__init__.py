@@ -1,0 +1,322 @@
+"""Paper-reproduction rows: every number and printed equation of the paper, checked.
+
+Each row is a :class:`Spec`: the printed value (a reference into :mod:`qcar_sym.paper.printed`
+or :mod:`qcar_sym.paper.printed_rms`, the one place that holds what the paper prints), a
+``compute`` function returning the context of the computation (``value`` is what the
+rule judges, ``ours`` what the row shows), a comparison :class:`Rule`, and the reasons
+for either outcome (functions of the context, so every number in them is computed).
+The status follows from the rule: ``holds`` gives ``on_hold`` (``reproduced``, or
+``given`` for data used as printed), otherwise ``on_fail`` (``paper-error`` with a
+``kind``, or ``not-reproducible``).
+
+Each topic module of this package defines ``specs() -> list[Spec]``; :func:`all_rows`
+evaluates them in paper order.  A row is a dict with the keys of :data:`FIELDS`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import pkgutil
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Any
+
+import sympy as sp
+
+__all__ = [
+    "FIELDS",
+    "KINDS",
+    "STATUSES",
+    "Above",
+    "AtMost",
+    "NonZero",
+    "Near",
+    "Rounds",
+    "Rule",
+    "Same",
+    "Spec",
+    "Zero",
+    "all_rows",
+    "all_specs",
+    "as_printed",
+    "within_printed",
+]
+
+FIELDS = ("id", "where", "quantity", "paper", "ours", "status", "reason", "evidence", "kind")
+STATUSES = ("reproduced", "given", "paper-error", "not-reproducible")
+#: What kind of error a ``paper-error`` row is (JSON key ``kind``; null on other rows).
+KINDS = {
+    "derivation": "the printed formula or method is wrong",
+    "arithmetic": "the printed number does not follow from the printed inputs",
+    "listing": "MATLAB code or its printout",
+    "typesetting": "what may be lost in our plain-text copy (overdots, minus signs, column order)",
+    "inconsistency": "the paper contradicts itself",
+    "claim": "a statement the computation does not support",
+}
+REPRODUCED, GIVEN, PAPER_ERROR, NOT_REPRODUCIBLE = STATUSES
+
+
+def within_printed(printed: str, ours: float, rel_floor: float = 0.0) -> bool:
+    """True when ``ours`` rounds to the printed number (half a unit of its last digit).
+
+    ``printed`` is the paper's text, e.g. ``"1.2345"`` or ``"6.789e04"``; the stated
+    tolerance is half a unit in the last printed digit (the paper prints 4-5 significant
+    digits), or ``rel_floor`` relative, whichever is larger.
+    """
+    value = float(_clean(printed))
+    return math.isfinite(ours) and abs(ours - value) <= half_unit(printed, rel_floor)
+
+
+def _clean(printed: str) -> str:
+    return printed.strip().lower().replace("+", "").rstrip("%")
+
+
+def half_unit(printed: str, rel_floor: float = 0.0) -> float:
+    """Half a unit of the last printed digit of ``printed`` (or ``rel_floor`` relative)."""
+    text = _clean(printed)
+    mant, _, exp = text.partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    unit = 10.0 ** (-decimals) * 10.0 ** (int(exp) if exp else 0)
+    return max(0.5 * unit * (1 + 1e-9), rel_floor * abs(float(text)))
+
+
+def as_printed(x: float, like: str) -> str:
+    """``x`` formatted with as many decimals as the printed number ``like``."""
+    mant, _, exp = like.strip().lower().partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    if exp:
+        return f"{x:.{decimals}e}"
+    return f"{x:.{decimals}f}"
+
+
+# ----------------------------------------------------------------------------- rules
+class Rule:
+    """A comparison rule: ``holds(value)``, and ``flip(value)``, a value on the other side."""
+
+    def holds(self, value) -> bool:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def flip(self, value):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Rounds(Rule):
+    """``value`` rounds to the printed number (or each of a sequence of printed numbers)."""
+
+    printed: Any  # str or tuple of str
+    scale: float = 1.0  # value / scale is compared (e.g. 1e9 for "1.0e+09 *" printouts)
+    rel_floor: float = 0.0
+
+    def _pairs(self, value):
+        if isinstance(self.printed, str):
+            return [(self.printed, float(value))]
+        return list(zip(self.printed, [float(v) for v in value], strict=True))
+
+    def holds(self, value) -> bool:
+        return all(within_printed(p, v / self.scale, self.rel_floor) for p, v in self._pairs(value))
+
+    def flip(self, value):
+        if self.holds(value):
+            bump = lambda p, v: v + 3 * half_unit(p, self.rel_floor) * self.scale  # noqa: E731
+        else:
+            bump = lambda p, v: float(_clean(p)) * self.scale  # noqa: E731
+        out = [bump(p, v) for p, v in self._pairs(value)]
+        return out[0] if isinstance(self.printed, str) else tuple(out)
+
+
+@dataclass(frozen=True)
+class Near(Rule):
+    """``|value - ref| <= tol`` (``value`` and ``ref`` numbers)."""
+
+    ref: float
+    tol: float
+
+    def holds(self, value) -> bool:
+        return math.isfinite(float(value)) and abs(float(value) - self.ref) <= self.tol
+
+    def flip(self, value):
+        return self.ref + 3 * self.tol + (self.tol == 0) if self.holds(value) else self.ref
+
+
+@dataclass(frozen=True)
+class AtMost(Rule):
+    """``value <= limit`` (``strict``: ``<``)."""
+
+    limit: float
+    strict: bool = False
+
+    def holds(self, value) -> bool:
+        v = float(value)
+        return v < self.limit if self.strict else v <= self.limit
+
+    def flip(self, value):
+        span = abs(self.limit) + abs(float(value)) + 1.0
+        return self.limit + span if self.holds(value) else self.limit - span
+
+
+@dataclass(frozen=True)
+class Above(Rule):
+    """``value > limit``."""
+
+    limit: float
+
+    def holds(self, value) -> bool:
+        return float(value) > self.limit
+
+    def flip(self, value):
+        span = abs(self.limit) + abs(float(value)) + 1.0
+        return self.limit - span if self.holds(value) else self.limit + span
+
+
+@dataclass(frozen=True)
+class Zero(Rule):
+    """A symbolic or numeric difference that must vanish (SymPy decides)."""
+
+    def holds(self, value) -> bool:
+        from qcar_sym.derivation.zero import is_zero
+
+        return is_zero(value)
+
+    def flip(self, value):
+        if self.holds(value):
+            return value + sp.Symbol("perturbation", positive=True) * (
+                sp.ones(*value.shape) if isinstance(value, sp.MatrixBase) else 1
+            )
+        return value * 0
+
+
+@dataclass(frozen=True)
+class NonZero(Zero):
+    """A difference that must not vanish (the printed expression is a new one)."""
+
+    def holds(self, value) -> bool:
+        return not Zero.holds(self, value)
+
+    def flip(self, value):
+        return value * 0 if self.holds(value) else value + sp.Symbol("perturbation", positive=True)
+
+
+@dataclass(frozen=True)
+class Same(Rule):
+    """``value == expected`` (numbers, strings, tuples, booleans)."""
+
+    expected: Any
+
+    def holds(self, value) -> bool:
+        return value == self.expected
+
+    def flip(self, value):
+        if not self.holds(value):
+            return self.expected
+        if isinstance(value, bool):
+            return not value
+        if isinstance(value, int | float):
+            return value + 1
+        if isinstance(value, str):
+            return value + " (changed)"
+        return (*value, "changed")
+
+
+# ----------------------------------------------------------------------------- specs
+Text = str | Callable[[dict], str]
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One row: printed value, computation, rule, and the reason for each outcome."""
+
+    id: str
+    where: str
+    quantity: str
+    paper: str
+    compute: Callable[[], dict]
+    rule: Rule
+    holds: Text
+    fails: Text
+    evidence: str
+    on_hold: str = REPRODUCED
+    on_fail: str = PAPER_ERROR
+    kind: str | None = None
+    show: Callable[[dict], Any] | None = field(default=None)
+
+    def __post_init__(self):
+        if self.on_hold not in (REPRODUCED, GIVEN):
+            raise ValueError(f"{self.id}: on_hold must be reproduced or given, got {self.on_hold!r}")
+        if self.on_fail not in (PAPER_ERROR, NOT_REPRODUCIBLE):
+            raise ValueError(
+                f"{self.id}: on_fail must be paper-error or not-reproducible, got {self.on_fail!r}"
+            )
+        if (self.on_fail == PAPER_ERROR) != (self.kind is not None):
+            raise ValueError(f"{self.id}: a paper-error outcome needs a kind (and only it)")
+        if self.kind is not None and self.kind not in KINDS:
+            raise ValueError(f"{self.id}: kind must be one of {', '.join(KINDS)}, got {self.kind!r}")
+
+    def judge(self, ctx: dict) -> dict:
+        """The row for a computed context (``ctx["value"]`` is judged by the rule)."""
+        ok = bool(self.rule.holds(ctx["value"]))
+        status = self.on_hold if ok else self.on_fail
+        text = self.holds if ok else self.fails
+        reason = text(ctx) if callable(text) else text
+        if self.kind == "typesetting" and not ok and "as printed in our copy" not in reason.lower():
+            raise ValueError(f"{self.id}: a typesetting reason must say 'as printed in our copy'")
+        ours = self.show(ctx) if self.show is not None else ctx.get("ours", ctx["value"])
+        return {
+            "id": self.id,
+            "where": self.where,
+            "quantity": self.quantity,
+            "paper": self.paper,
+            "ours": _plain(ours),
+            "status": status,
+            "reason": reason,
+            "evidence": self.evidence,
+            "kind": self.kind if status == PAPER_ERROR else None,
+        }
+
+    def row(self) -> dict:
+        return self.judge(self.compute())
+
+
+def _plain(x):
+    """JSON-able ``ours``: Python numbers and strings only."""
+    if isinstance(x, bool | str | int):
+        return x
+    if isinstance(x, float):
+        return x
+    try:
+        return float(x)
+    except (TypeError, ValueError):
+        return str(x)
+
+
+def _modules():
+    mods = [
+        importlib.import_module(f"{__name__}.{m.name}")
+        for m in pkgutil.iter_modules(__path__)
+        if hasattr(importlib.import_module(f"{__name__}.{m.name}"), "specs")
+    ]
+    mods.sort(key=lambda m: (getattr(m, "ORDER", 100), m.__name__))
+    return mods
+
+
+def all_specs() -> list[Spec]:
+    """Specs of every topic module, ordered by each module's ``ORDER`` (paper order)."""
+    return [s for m in _modules() for s in m.specs()]
+
+
+def all_rows() -> list[dict]:
+    """Rows of every topic module, ordered by each module's ``ORDER`` (fresh copies).
+
+    The rows are computed once per process (the table is a pure function of the
+    source); every call returns its own copy.
+    """
+    import copy
+
+    return copy.deepcopy(_rows_once())
+
+
+@cache
+def _rows_once() -> list[dict]:
+    return [s.row() for s in all_specs()]

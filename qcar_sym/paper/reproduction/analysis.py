@@ -1,0 +1,922 @@
+"""Specs for sec. 3, 4, 7-9 and 13: modes, poles, damping, stability, ctrb/obsv, sensitivity."""
+
+from __future__ import annotations
+
+import itertools
+from functools import cache
+
+import numpy as np
+
+from qcar_sym.analysis import controllability, linear, modal, sensitivity, stability
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.symbols import PARAMETERS
+from qcar_sym.paper import printed as paper
+from qcar_sym.paper import routes
+
+from . import AtMost, Near, Rounds, Same, Spec
+from .equations import listing_rows
+
+ORDER = 20
+NB2 = "02-modes-and-poles.ipynb"
+NB3 = "03-stability-controllability-observability.ipynb"
+NB5 = "05-parametric-sensitivity.ipynb"
+NB10 = "10-paper-errata.ipynb"
+E = paper.EQ10_17
+TWO_PI = 2 * np.pi
+#: Our reading of "almost the same" (sec. 3 and 13): within this many per cent.
+ALMOST_SAME_PCT = 5.0
+
+
+def _c(z) -> str:
+    return f"{z.real:.4f}{z.imag:+.4f}j"
+
+
+def _f(x) -> float:
+    return float(f"{x:.6g}")
+
+
+@cache
+def _ctx() -> dict:
+    car = QuarterCar.paper()
+    w, u = linear.modes(car)
+    return dict(
+        car=car,
+        w=w,
+        u=u,
+        p=linear.poles(car),
+        conv=modal.poles_by_convolution(car),
+        res=modal.poles_by_residue(car),
+        gen=modal.poles_by_generalised_eig(car),
+        tab=modal.damping_table(car),
+        A=linear.state_space(car)[0],
+        B=linear.state_space(car)[1],
+    )
+
+
+def eigenvector_residual(V: np.ndarray, j: int) -> float:
+    """Relative residual of column ``j`` of printed eigenvectors ``V`` for eigenvalue ``s_j``."""
+    g = _ctx()["gen"]
+    lam = paper.SEC3_EIG_S[j]
+    Vn = modal.matlab_normalise(np.asarray(V))
+    Mj = g["A"] - lam * g["B"]
+    return float(np.linalg.norm(Mj @ Vn[:, j]) / (np.linalg.norm(Mj, 2) * np.linalg.norm(Vn[:, j])))
+
+
+def eigenvector_sign_repair(cols=(2, 3)) -> dict:
+    """The fewest real-part sign flips (same rows in both columns) that make ``cols`` eigenvectors.
+
+    Tries every set of 1 or 2 rows; returns the rows (1-based), and the residual before and after.
+    """
+    V0 = np.array(paper.SEC3_EIG_V)
+    before = max(eigenvector_residual(V0, j) for j in cols)
+    best = None
+    for k in (1, 2):
+        for rows in itertools.combinations(range(4), k):
+            V = V0.copy()
+            for i in rows:
+                V[i, list(cols)] = -V[i, list(cols)].real + 1j * V[i, list(cols)].imag
+            r = max(eigenvector_residual(V, j) for j in cols)
+            if best is None or r < best[0]:
+                best = (r, rows)
+    return {"before": before, "after": best[0], "rows": [i + 1 for i in best[1]]}
+
+
+def _num(id, where, quantity, printed, value, holds, fails, evidence, kind="arithmetic", ours=None):
+    return Spec(
+        id,
+        where,
+        quantity,
+        printed,
+        lambda: dict(value=float(value()), ours=_f(ours() if ours else value())),
+        Rounds(printed),
+        holds,
+        fails,
+        evidence,
+        kind=kind,
+    )
+
+
+def _conv():
+    conv = _ctx()["conv"]
+    value = (*(conv["C"] / 1e9), *conv["e"], *(conv["f"] / 1e9))
+    ours = (
+        f"C={np.round(conv['C'] / 1e9, 4).tolist()}, e={conv['e'].astype(int).tolist()}, "
+        f"f={np.round(conv['f'] / 1e9, 4).tolist()}"
+    )
+    return dict(value=value, ours=ours)
+
+
+def _pole(i):
+    def f():
+        q = paper.TAB2_POLES[i]
+        z = min(_ctx()["p"], key=lambda x: abs(x - q))
+        return dict(value=(z.real, z.imag), ours=_c(z))
+
+    return f
+
+
+def _residue():
+    res = _ctx()["res"]
+    pr = np.array(paper.SEC3_RESIDUE["r"])
+
+    def mismatch(r):
+        d = pr[:, None] - np.asarray(r)[None, :]
+        return float(np.maximum(np.abs(d.real), np.abs(d.imag)).min(axis=1).max())
+
+    return dict(
+        value=mismatch(res["r_zk"]),
+        column_reading=mismatch(res["paper_r"]),
+        r_zk=np.abs(res["r_zk"]).max(),
+        ours=f"r = {', '.join(_c(z) for z in res['paper_r'])}; k = {np.round(res['paper_k'], 4).tolist()}",
+    )
+
+
+def _eigvec(cols):
+    def f():
+        r = max(eigenvector_residual(np.array(paper.SEC3_EIG_V), j) for j in cols)
+        out = dict(value=r, ours=f"relative residual {r:.1e}")
+        if cols == (2, 3):
+            out["repair"] = eigenvector_sign_repair(cols)
+        return out
+
+    return f
+
+
+def _mode(i, key):
+    def f():
+        tab = _ctx()["tab"][i]
+        return dict(value=tab["exact"][key], paper_route=tab["paper"][key], p=_ctx()["p"][2 * i], tab=tab)
+
+    return f
+
+
+def _wd2():
+    tab = _ctx()["tab"][1]
+    return dict(value=tab["paper"]["wd"], exact=tab["exact"]["wd"], ours=_f(tab["exact"]["wd"]))
+
+
+def _sdof(i, key):
+    return lambda: _ctx()["tab"][i]["sdof"][key]
+
+
+def _eq15_formula():
+    num, den = (float(x) for x in E["eq15_wn2_evaluated"])
+    tab = paper.TAB1
+    used = next(n for n in ("m1", "m2") if tab[n] == den)
+    return dict(
+        value=used,
+        as_written=np.sqrt(tab["k2"] / tab["m1"]),
+        ours=f"evaluated with {den:g} = {used}",
+    )
+
+
+def _almost_same():
+    c = _ctx()
+    tab = c["tab"]
+    d = 100 * max(abs(tab[i]["sdof"]["wn"] / c["w"][i] - 1) for i in range(2))
+    return dict(value=d, ours=f"within {d:.1f} %")
+
+
+def _lyap():
+    chk = routes.paper_lyapunov_check(_ctx()["car"])
+    return chk
+
+
+def _sec4_C():
+    chk = _lyap()
+    return dict(
+        value=tuple((chk["C"] / 1e3).ravel()),
+        ours=np.array2string(chk["C"] / 1e3, precision=4).replace("\n", ""),
+    )
+
+
+def _sec4_conclusion():
+    chk = _lyap()
+    ly = stability.lyapunov(_ctx()["car"])
+    return dict(
+        value=bool(chk["eigenvalues"].min() > 0),
+        eig=chk["eigenvalues"],
+        P_min=ly["eigenvalues"].min(),
+        ours=f"eig(C) = {np.round(chk['eigenvalues'], 2).tolist()}",
+    )
+
+
+def _sec4_definite():
+    A = _ctx()["A"]
+    sym_eig = np.linalg.eigvalsh(A + A.T)
+    definite = bool(sym_eig.min() > 0 or sym_eig.max() < 0)
+    return dict(
+        value=definite,
+        sym_eig=sym_eig,
+        max_re=float(_ctx()["p"].real.max()),
+        ours=f"eig(A + A^T) = {np.round(sym_eig, 2).tolist()}",
+    )
+
+
+def _eq19_sign():
+    chk = _lyap()
+    printed = np.array([[float(x) for x in r] for r in paper.SEC4["C"]]) * 1e3
+    AQ = chk["C"]  # A Q + Q A^T with Q = I
+    sign = min((+1, -1), key=lambda sg: np.abs(printed - sg * AQ).max())
+    return dict(value=sign, ours=f"printed C = {'+' if sign > 0 else '-'}(A Q + Q A^T)")
+
+
+def _a31():
+    printed_C13 = float(paper.SEC4["C"][0][2]) * 1e3
+    A = _ctx()["A"]
+    needed = printed_C13 - A[0, 2]  # C = A + A^T: C(1,3) = A(1,3) + A(3,1)
+    car = _ctx()["car"]
+    A_plus = A.copy()
+    A_plus[2, 0] = car.k1 / car.m1  # the listing as printed
+    B = _ctx()["B"]
+    cl_plus = np.linalg.eigvals(A_plus - B[:, [0]] @ routes.paper_k())
+    return dict(value=needed, listing=car.k1 / car.m1, cl_plus=cl_plus, ours=_f(A[2, 0]))
+
+
+def _q_listing():
+    rows = listing_rows(paper.SEC4_LISTING_Q)
+    return dict(value=rows, ours=f"entries per row {list(rows)}")
+
+
+def _closed_loop():
+    cl = stability.closed_loop_poles(_ctx()["car"], routes.paper_k())
+    return dict(
+        value=modal.pole_set_distance(cl, paper.SEC4["closed_loop"]),
+        max_re=float(cl.real.max()),
+        ours=", ".join(_c(z) for z in cl),
+    )
+
+
+def _roots_negative():
+    c = _closed_loop()
+    return dict(value=c["max_re"], ours=f"largest real part {c['max_re']:.4f}")
+
+
+@cache
+def _listing_ss():
+    Am, Bm, Cm, _ = controllability.matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
+    return Am, Bm, Cm
+
+
+def _Qc():
+    Am, Bm, _ = _listing_ss()
+    Qc = controllability.ctrb(Am, Bm)
+    return dict(value=tuple((Qc / 1e8).ravel()), ours=np.array2string(Qc[:, 3] / 1e8, precision=4))
+
+
+def _Qo():
+    Am, _, Cm = _listing_ss()
+    Qo = controllability.obsv(Am, Cm)
+    return dict(value=tuple((Qo / 1e7).ravel()), ours=np.array2string(Qo[3] / 1e7, precision=4))
+
+
+def _rank(which):
+    def f():
+        Am, Bm, Cm = _listing_ss()
+        M = controllability.ctrb(Am, Bm) if which == "Qc" else controllability.obsv(Am, Cm)
+        phys = controllability.physical(_ctx()["car"], "fa", "zk")
+        r = controllability.rank(M)
+        return dict(value=r, phys=phys[f"rank_{which}"], ours=f"{r} (physical: {phys[f'rank_{which}']})")
+
+    return f
+
+
+def _qo_formula():
+    Am, _, Cm = _listing_ss()
+    n = Am.shape[0]
+    row = np.hstack([Cm @ np.linalg.matrix_power(Am, k) for k in range(n)])  # [C, CA, ..., CA^(n-1)]
+    printed = row.T
+    r = int(np.linalg.matrix_rank(printed))
+    return dict(value=r, shape=printed.shape, n=n, ours=f"{printed.shape[0]}x{printed.shape[1]}, rank {r}")
+
+
+def _mass():
+    car = _ctx()["car"]
+    und = sensitivity.undamped_log_sensitivity(car)
+    dam = sensitivity.damped_log_sensitivity(car)
+    top = [PARAMETERS[int(np.argmax(np.abs(und[i])))] for i in range(2)]
+    spring = [max(abs(und[i, PARAMETERS.index(k)]) for k in ("k1", "k2")) for i in range(2)]
+    zeta_top = [PARAMETERS[int(np.argmax(np.abs(dam["zeta"][i])))] for i in range(2)]
+    return dict(
+        value=all(t in ("m1", "m2") for t in top),
+        und=und,
+        top=top,
+        spring=spring,
+        zeta_top=zeta_top,
+        dam=dam,
+        ours=f"d ln w1/d ln m1 = {und[0, 0]:.3f}, d ln w1/d ln k1 = {und[0, 3]:.3f}, "
+        f"d ln zeta1/d ln cs = {dam['zeta'][0, 2]:.3f}",
+    )
+
+
+def _pole_text(c) -> str:
+    p = c["p"]
+    return f"{-p.real:.4f}/{abs(p):.4f}"
+
+
+def specs() -> list[Spec]:
+    g_text = "differs from eig(K, M)."
+    out = [
+        _num(
+            "sec3-w1",
+            "sec. 3",
+            "undamped natural frequency w1 [rad/s]",
+            f"{paper.SEC3_NATURAL_FREQUENCIES[0]:.4f}",
+            lambda: _ctx()["w"][0],
+            "sqrt of the smaller eigenvalue of eig(K, M).",
+            g_text,
+            f"{NB2} sec. 1",
+        ),
+        _num(
+            "sec3-w2",
+            "sec. 3",
+            "undamped natural frequency w2 [rad/s]",
+            f"{paper.SEC3_NATURAL_FREQUENCIES[1]:.4f}",
+            lambda: _ctx()["w"][1],
+            "sqrt of the larger eigenvalue of eig(K, M).",
+            g_text,
+            f"{NB2} sec. 1",
+        ),
+        Spec(
+            "sec3-u",
+            "sec. 3",
+            "mass-normalised mode shapes",
+            "[" + "; ".join(" ".join(f"{x:.4f}" for x in r) for r in paper.SEC3_MODE_SHAPES) + "]",
+            lambda: _shapes(),
+            AtMost(5e-5 + 1e-12),
+            "Equal to the printed 4 decimals; MATLAB's mode 1 has the opposite (arbitrary) sign.",
+            lambda c: f"Differs from eig(K, M) by {c['value']:.1e}.",
+            f"{NB2} sec. 1",
+            kind="arithmetic",
+        ),
+        Spec(
+            "sec3-conv",
+            "sec. 3",
+            "conv route: C, e, f (C, f x 1e9)",
+            "C=["
+            + " ".join(paper.SEC3_CONV["C"])
+            + "], e=["
+            + " ".join(paper.SEC3_CONV["e"])
+            + "], f=["
+            + " ".join(paper.SEC3_CONV["f"])
+            + "]",
+            _conv,
+            Rounds((*paper.SEC3_CONV["C"], *paper.SEC3_CONV["e"], *paper.SEC3_CONV["f"])),
+            "f = conv(a,b) - [0 0 conv(d,d)] is det Z(s).",
+            "The printed C, e, f are not the convolutions of the listing.",
+            f"{NB2} sec. 2",
+            kind="arithmetic",
+        ),
+    ]
+    for i, q in enumerate(paper.TAB2_POLES):
+        out.append(
+            Spec(
+                f"tab2-s{i + 1}",
+                "Tab. 2",
+                f"pole s{i + 1}{i + 1} [rad/s]",
+                _c(q),
+                _pole(i),
+                Rounds((f"{q.real:.4f}", f"{q.imag:.4f}")),
+                "Eigenvalue of A; the three approaches of sec. 3 agree to round-off.",
+                "Not an eigenvalue of A to the printed digits.",
+                f"{NB2} sec. 4",
+                kind="arithmetic",
+            )
+        )
+    out += [
+        Spec(
+            "sec3-three-ways",
+            "sec. 3",
+            "agreement of the three pole computations",
+            "similar results",
+            _three_ways,
+            AtMost(1e-9),
+            "roots(f), residue poles and eig(A, B) agree to round-off (below 1e-9 relative).",
+            lambda c: f"They differ by {c['value']:.1e} relative.",
+            f"{NB2} sec. 4",
+            kind="listing",
+        ),
+        Spec(
+            "sec3-residue",
+            "sec. 3",
+            "residue(num, den): r and k",
+            "r = "
+            + ", ".join(_c(z) for z in paper.SEC3_RESIDUE["r"])
+            + "; k = ["
+            + " ".join(f"{k:.4f}" for k in paper.SEC3_RESIDUE["k"])
+            + "]",
+            _residue,
+            AtMost(5e-5 + 1e-9),
+            "The printed residues are those of zk/fa.",
+            lambda c: (
+                f"Not the residues of zk/fa (largest modulus {c['r_zk']:.1e}; printed ones differ by up to "
+                f"{c['value']:.2f}); they are reproduced (to {c['column_reading']:.0e}) only by reading the 2-row ss2tf "
+                "numerator column by column as one degree-5 polynomial, a meaningless quantity (hence the two-term k)."
+            ),
+            f"{NB2} sec. 3",
+            kind="listing",
+        ),
+        Spec(
+            "sec3-eigvec-12",
+            "sec. 3",
+            "eig(A, B) eigenvectors, columns 1-2",
+            "v(:,1:2) as printed",
+            _eigvec((0, 1)),
+            AtMost(1e-3),
+            lambda c: (
+                f"Satisfy (A - s B) v = 0 to the printed 4 decimals (relative residual {c['value']:.0e})."
+            ),
+            lambda c: f"Relative residual {c['value']:.1e}: not eigenvectors.",
+            f"{NB2} sec. 4",
+            kind="arithmetic",
+        ),
+        Spec(
+            "sec3-eigvec-34",
+            "sec. 3",
+            "eig(A, B) eigenvectors, columns 3-4",
+            "v(:,3:4) as printed",
+            _eigvec((2, 3)),
+            AtMost(1e-3),
+            lambda c: f"Satisfy (A - s B) v = 0 (relative residual {c['value']:.0e}).",
+            lambda c: (
+                f"As printed in our copy the residual is {c['value']:.1e}; flipping the sign of the real parts "
+                f"in rows {' and '.join(map(str, c['repair']['rows']))} (both columns) brings it to "
+                f"{c['repair']['after']:.0e}: two real-part signs are flipped."
+            ),
+            f"{NB2} sec. 4",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq10-zeta1",
+            "eq. 10",
+            "damping ratio of mode 1",
+            E["eq10_zeta1"],
+            _mode(0, "zeta"),
+            Rounds(E["eq10_zeta1"]),
+            "zeta = -Re(p)/|p|.",
+            lambda c: (
+                f"zeta = -Re(p)/|p| = {_pole_text(c)} = {c['value']:.4f}; the printed value is "
+                f"{c['tab']['paper']['zeta']:.4f} = -Re(p)/{c['tab']['paper']['wn']:.4f}, the undamped w of eig(K, M)."
+            ),
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["value"], 4)),
+        ),
+        Spec(
+            "eq10-zeta2",
+            "eq. 10",
+            "damping ratio of mode 2",
+            E["eq10_zeta2"],
+            _mode(1, "zeta"),
+            Rounds(E["eq10_zeta2"]),
+            "zeta = -Re(p)/|p|.",
+            lambda c: (
+                f"zeta = -Re(p)/|p| = {_pole_text(c)} = {c['value']:.4f}, not -Re(p)/"
+                f"{c['tab']['paper']['wn']:.4f} = {c['tab']['paper']['zeta']:.4f}."
+            ),
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["value"], 4)),
+        ),
+        Spec(
+            "eq10-wd1",
+            "eq. 10",
+            "damped natural frequency of mode 1 [rad/s]",
+            E["eq10_wd1"],
+            _mode(0, "wd"),
+            Rounds(E["eq10_wd1"]),
+            "Im(p).",
+            lambda c: (
+                f"The damped frequency is Im(p) = {c['value']:.4f}; {E['eq10_wd1']} = "
+                f"{c['tab']['paper']['wn']:.4f} sqrt(1 - {c['tab']['paper']['zeta']:.3f}^2) mixes the undamped w with "
+                "the wrong zeta."
+            ),
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["value"], 4)),
+        ),
+        Spec(
+            "eq10-wd2",
+            "eq. 10",
+            "damped natural frequency of mode 2 [rad/s]",
+            f"{paper.SEC3_NATURAL_FREQUENCIES[1]:.4f} sqrt(1 - {E['eq10_zeta2']}^2) (not evaluated)",
+            _wd2,
+            Near(_wd2()["exact"], 5e-5),
+            "The paper's formula gives Im(p2).",
+            lambda c: f"Im(p2) = {c['exact']:.4f}; the paper's formula would give {c['value']:.3f}.",
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["exact"], 4)),
+        ),
+    ]
+    out += [
+        _num(
+            "eq11-re1",
+            "eq. 11",
+            "-zeta1 wn1 = Re(p1) [rad/s]",
+            E["eq11_re1"],
+            lambda: _ctx()["p"][0].real,
+            "Real part of the body-mode pole.",
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq11-re2",
+            "eq. 11",
+            "-zeta2 wn2 = Re(p2) [rad/s]",
+            E["eq11_re2"],
+            lambda: _ctx()["p"][2].real,
+            "Real part of the wheel-hop pole.",
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        Spec(
+            "eq12-wn1",
+            "eq. 12",
+            f"wn1 = {E['eq11_re1']}/-{E['eq10_zeta1']} [rad/s]",
+            E["eq12_wn1"],
+            _mode(0, "wn"),
+            Rounds(E["eq12_wn1"]),
+            "The pole modulus.",
+            lambda c: (
+                f"Circular ({E['eq10_zeta1']} was obtained by dividing by {E['eq12_wn1']}); the pole modulus "
+                f"is {c['value']:.4f}."
+            ),
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["value"], 4)),
+        ),
+        Spec(
+            "eq12-wn2",
+            "eq. 12",
+            f"wn2 = {E['eq11_re2']}/-{E['eq10_zeta2']} [rad/s]",
+            E["eq12_wn2"],
+            _mode(1, "wn"),
+            Rounds(E["eq12_wn2"]),
+            "The pole modulus.",
+            lambda c: (
+                f"Circular, and {E['eq12_wn2']} only reflects rounding {c['tab']['paper']['zeta']:.5f} to "
+                f"{E['eq10_zeta2']}; the pole modulus is {c['value']:.4f}."
+            ),
+            f"{NB2} sec. 5",
+            kind="derivation",
+            show=lambda c: _f(round(c["value"], 4)),
+        ),
+        _num(
+            "eq14-f1",
+            "eq. 14",
+            "f1 = w1/(2 pi) [Hz]",
+            E["eq14_f1"],
+            lambda: float(E["eq12_wn1"]) / TWO_PI,
+            lambda c: (
+                f"{E['eq14_f1']} is {E['eq12_wn1']}/(2 pi) from the printed (correctly rounded) w1; the "
+                f"unrounded w1 gives {_ctx()['w'][0] / TWO_PI:.6f}."
+            ),
+            "differs from w1/(2 pi).",
+            f"{NB2} sec. 5",
+            ours=lambda: _ctx()["w"][0] / TWO_PI,
+        ),
+        _num(
+            "eq14-f2",
+            "eq. 14",
+            "f2 = w2/(2 pi) [Hz]",
+            E["eq14_f2"],
+            lambda: _ctx()["w"][1] / TWO_PI,
+            "Undamped w2 in Hz.",
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq15-wn1",
+            "eq. 15",
+            "sqrt(k1/m1) [rad/s]",
+            E["eq15_wn1"],
+            _sdof(0, "wn"),
+            "One-DOF body estimate.",
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq15-wn2",
+            "eq. 15",
+            "sqrt({}/{}) [rad/s]".format(*E["eq15_wn2_evaluated"]),
+            E["eq15_wn2"],
+            _sdof(1, "wn"),
+            "One-DOF wheel estimate.",
+            lambda c: (
+                "sqrt({}/{})".format(*E["eq15_wn2_evaluated"]) + f" = {c['value']:.3f}, not {E['eq15_wn2']}."
+            ),
+            f"{NB2} sec. 5",
+        ),
+        Spec(
+            "eq15-wn2-formula",
+            "eq. 15",
+            f"the formula {E['eq15_wn2_formula']} and the numbers put in it",
+            f"{E['eq15_wn2_formula']} = " + "sqrt({}/{})".format(*E["eq15_wn2_evaluated"]),
+            _eq15_formula,
+            Same("m1"),
+            "Evaluated with m1.",
+            lambda c: (
+                f"The formula reads {E['eq15_wn2_formula']} but is evaluated with {c['ours'].split()[2]} = "
+                f"{c['value']}: the formula should read sqrt(k2/m2) (as written it would give {c['as_written']:.2f})."
+            ),
+            f"{NB2} sec. 5",
+            kind="inconsistency",
+        ),
+        _num(
+            "eq16-zeta1",
+            "eq. 16",
+            "cs/(2 sqrt(k1 m1))",
+            E["eq16_zeta1"],
+            _sdof(0, "zeta"),
+            lambda c: (
+                f"Arithmetic right; a one-DOF estimate (exact {_ctx()['tab'][0]['exact']['zeta']:.4f})."
+            ),
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq16-zeta2",
+            "eq. 16",
+            "cs/(2 sqrt(k2 m2))",
+            E["eq16_zeta2"],
+            _sdof(1, "zeta"),
+            lambda c: (
+                "Arithmetic right; a crude estimate (with k1 + k2: "
+                f"{_c_k12():.4f}; exact {_ctx()['tab'][1]['exact']['zeta']:.4f})."
+            ),
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq17-f1",
+            "eq. 17",
+            f"f1 = {E['eq15_wn1']}/(2 pi) [Hz]",
+            E["eq17_f1"],
+            lambda: _ctx()["tab"][0]["sdof"]["wn"] / TWO_PI,
+            "Right.",
+            "differs.",
+            f"{NB2} sec. 5",
+        ),
+        _num(
+            "eq17-f2",
+            "eq. 17",
+            f"f2 = {E['eq15_wn2']}/(2 pi) [Hz]",
+            E["eq17_f2"],
+            lambda: _ctx()["tab"][1]["sdof"]["wn"] / TWO_PI,
+            "Right.",
+            lambda c: (
+                f"Ours {c['value']:.4f} (sqrt(k2/m2)/(2 pi)); the printed {E['eq17_f2']} is "
+                f"{E['eq15_wn2']}/(2 pi) = {float(E['eq15_wn2']) / TWO_PI:.4f}, carrying eq. 15's arithmetic slip."
+            ),
+            f"{NB2} sec. 5",
+        ),
+        Spec(
+            "sec3-almost-same",
+            "sec. 3",
+            "eig(K, M) vs one-DOF frequencies",
+            "almost the same",
+            _almost_same,
+            AtMost(ALMOST_SAME_PCT),
+            lambda c: (
+                f"The one-DOF estimates differ by at most {c['value']:.1f} % from eig(K, M) (rule: 'almost "
+                f"the same' read as within {ALMOST_SAME_PCT:g} %)."
+            ),
+            lambda c: f"They differ by up to {c['value']:.1f} % (more than {ALMOST_SAME_PCT:g} %).",
+            f"{NB2} sec. 5",
+            kind="claim",
+        ),
+        Spec(
+            "sec4-definite",
+            "sec. 4",
+            f"'{paper.SEC4_A_DEFINITE}'",
+            paper.SEC4_A_DEFINITE,
+            _sec4_definite,
+            Same(True),
+            "A is definite.",
+            lambda c: (
+                f"A is not definite (eig(A + A^T) = {np.round(c['sym_eig'], 2).tolist()}) although every pole "
+                f"has Re(p) <= {c['max_re']:.4f} < 0: Lyapunov's theorem needs A Hurwitz, not definite."
+            ),
+            f"{NB3} sec. 1-2",
+            kind="claim",
+        ),
+        Spec(
+            "sec4-eq19-sign",
+            "sec. 4, eq. 19",
+            "sign of C: eq. 19 vs the listing",
+            "A Q + Q A^T = -C; listing C = A*Q+Q*transpose(A)",
+            _eq19_sign,
+            Same(paper.SEC4_EQ19_SIGN),
+            "The printed C is -(A Q + Q A^T) as eq. 19 defines it.",
+            lambda c: (
+                f"Eq. 19 defines C = -(A Q + Q A^T) but the printed C is {c['ours'].split('= ')[1]}: the "
+                "listing drops the minus, so the C it inspects is the negative of eq. 19's."
+            ),
+            f"{NB3} sec. 2",
+            kind="inconsistency",
+        ),
+        Spec(
+            "sec4-Q-listing",
+            "sec. 4",
+            "Q typed in the Lyapunov listing",
+            paper.SEC4_LISTING_Q,
+            _q_listing,
+            Same((4, 4, 4, 4)),
+            "Four rows of four.",
+            lambda c: (
+                f"Rows of {', '.join(map(str, c['value']))} entries: MATLAB rejects it (Q = eye(4) is meant; "
+                "X = lyap(A, Q) is then never used)."
+            ),
+            f"{NB3} sec. 2",
+            kind="listing",
+        ),
+        Spec(
+            "sec4-C",
+            "sec. 4",
+            "printed C (x 1e3)",
+            "[" + "; ".join(" ".join(r) for r in paper.SEC4["C"]) + "]",
+            _sec4_C,
+            Rounds(tuple(x for r in paper.SEC4["C"] for x in r)),
+            "It is A Q + Q A^T with Q = I, i.e. A + A^T (with A(3,1) = -k1/m1).",
+            "Not A + A^T.",
+            f"{NB3} sec. 2",
+            kind="listing",
+        ),
+        _num(
+            "sec4-ans",
+            "sec. 4",
+            "ans = det(C)",
+            paper.SEC4["ans"],
+            lambda: _lyap()["det"],
+            "det(A + A^T).",
+            "differs.",
+            f"{NB3} sec. 2",
+        ),
+        Spec(
+            "sec4-conclusion",
+            "sec. 4",
+            "'C is positive, so the model is asymptotically stable'",
+            "C positive",
+            _sec4_conclusion,
+            Same(True),
+            "C is positive definite.",
+            lambda c: (
+                f"C = A + A^T is indefinite (eigenvalues from {c['eig'].min():.2f} to {c['eig'].max():.2f}) "
+                f"and det > 0 proves nothing; solving A^T P + P A = -I gives P > 0 (smallest eigenvalue "
+                f"{c['P_min']:.4f}), so the conclusion holds for another reason."
+            ),
+            f"{NB3} sec. 1-2",
+            kind="claim",
+        ),
+        Spec(
+            "sec4-A-listing",
+            "sec. 4",
+            "A(3,1) in the Lyapunov listing",
+            paper.SEC4_LISTING_A31,
+            _a31,
+            Near(paper.TAB1["k1"] / paper.TAB1["m1"], 5e-5 * 1e3),
+            "The printed C is computed with A(3,1) = +k1/m1.",
+            lambda c: (
+                f"The printed C(1,3) needs A(3,1) = {c['value']:.1f}, and with the listing's "
+                f"+{c['listing']:.0f} eig(A - BK) would have a pole at {c['cl_plus'].real.max():.4f}"
+                f"{' (unstable)' if c['cl_plus'].real.max() > 0 else ''} instead "
+                "of the printed ones: a leading minus lost in the garbled listing is likely."
+            ),
+            f"{NB3} sec. 2",
+            kind="listing",
+        ),
+        Spec(
+            "sec4-eig-A-BK",
+            "sec. 4",
+            "eig(A - B K), K = [" + " ".join(paper.SEC4_K) + "]",
+            ", ".join(_c(z) for z in paper.SEC4["closed_loop"]),
+            _closed_loop,
+            AtMost(1e-5),
+            "State feedback through fa; the gain is too small to move the poles much.",
+            lambda c: f"Differs from the printed poles by {c['value']:.1e} relative.",
+            f"{NB3} sec. 3",
+            kind="arithmetic",
+        ),
+        Spec(
+            "sec4-roots",
+            "sec. 4",
+            f"'{paper.SEC4_ROOTS_CLAIM}' (eig(A - B K))",
+            paper.SEC4_ROOTS_CLAIM,
+            _roots_negative,
+            AtMost(0.0, strict=True),
+            lambda c: f"The largest real part is {c['value']:.4f} < 0.",
+            lambda c: f"A real part is {c['value']:.4f} >= 0.",
+            f"{NB3} sec. 3",
+            kind="claim",
+        ),
+        Spec(
+            "sec8-Qc",
+            "sec. 8",
+            "ctrb(A, B) (x 1e8)",
+            "[" + "; ".join(" ".join(r) for r in paper.SEC8_QC) + "]",
+            _Qc,
+            Rounds(tuple(x for r in paper.SEC8_QC for x in r)),
+            "Checks consistency with the listing, not the model: ctrb of MATLAB's ssdata realisation of the typed "
+            "(wrong) numerator, not of the physical state.",
+            "Not ctrb of the listing's realisation.",
+            f"{NB3} sec. 6",
+            kind="listing",
+        ),
+        Spec(
+            "sec8-rank",
+            "sec. 8",
+            "rank Qc",
+            "4",
+            _rank("Qc"),
+            Same(4),
+            lambda c: (
+                f"Rank 4 for the listing's realisation (consistency with the listing) and {c['phys']} for the "
+                "physical state from fa: det Qc = -k2^2/(m1^2 m2^4) never vanishes for positive parameters."
+            ),
+            lambda c: f"Rank {c['value']}.",
+            f"{NB3} sec. 5",
+            kind="arithmetic",
+        ),
+        Spec(
+            "sec9-Qo-formula",
+            "sec. 9",
+            "observability matrix as printed",
+            paper.SEC9_QO_FORMULA,
+            _qo_formula,
+            Same(4),
+            "Rank n.",
+            lambda c: (
+                f"As printed, [C, CA, ...]^T of a 1x4 C is {c['shape'][0]}x{c['shape'][1]} of rank "
+                f"{c['value']}, never {c['n']}: the blocks must be stacked, [C; CA; ...; CA^(n-1)]."
+            ),
+            f"{NB3} sec. 6",
+            kind="derivation",
+        ),
+        Spec(
+            "sec9-Qo",
+            "sec. 9",
+            "obsv(A, C) (x 1e7)",
+            "[" + "; ".join(" ".join(r) for r in paper.SEC9_QO) + "]",
+            _Qo,
+            Rounds(tuple(x for r in paper.SEC9_QO for x in r)),
+            "Checks consistency with the listing, not the model: obsv of the ssdata realisation (with its C from "
+            "the wrong numerator).",
+            "Not obsv of the listing's realisation.",
+            f"{NB3} sec. 6",
+            kind="listing",
+        ),
+        Spec(
+            "sec9-rank",
+            "sec. 9",
+            "rank Qo",
+            "4",
+            _rank("Qo"),
+            Same(4),
+            lambda c: (
+                f"Rank 4 for the listing's realisation (consistency with the listing) and {c['phys']} for the "
+                "physical state from zk: det Qo = -(cs^2 k2 + k1^2 m2)/(m1^2 m2) never vanishes."
+            ),
+            lambda c: f"Rank {c['value']}.",
+            f"{NB3} sec. 5",
+            kind="arithmetic",
+        ),
+        Spec(
+            "sec13-mass",
+            "sec. 13",
+            "'mass is a very sensitive parameter'",
+            "mass very sensitive",
+            _mass,
+            Same(True),
+            lambda c: (
+                "Supported for the natural frequencies: the log-sensitivity of each w_i to its own mode's mass "
+                f"is {c['und'][0, 0]:.3f} and {c['und'][1, 1]:.3f}, the largest in magnitude (springs "
+                f"{c['spring'][0]:.3f}, {c['spring'][1]:.3f}); the damping ratios are most sensitive to "
+                f"{' and '.join(sorted(set(c['zeta_top'])))}."
+            ),
+            lambda c: f"The natural frequencies are most sensitive to {', '.join(c['top'])}, not to a mass.",
+            f"{NB5} sec. 2-3",
+            kind="claim",
+        ),
+    ]
+    return out
+
+
+def _c_k12() -> float:
+    t = paper.TAB1
+    return t["cs"] / (2 * np.sqrt((t["k1"] + t["k2"]) * t["m2"]))
+
+
+def _shapes():
+    u = _ctx()["u"]
+    P = np.array(paper.SEC3_MODE_SHAPES)
+    flip = np.sign(u[0] * P[0])
+    return dict(
+        value=float(np.abs(P - u * flip).max()), ours=np.array2string(u, precision=4).replace("\n", "")
+    )
+
+
+def _three_ways():
+    c = _ctx()
+    d = max(modal.pole_set_distance(r["poles"], c["gen"]["poles"]) for r in (c["conv"], c["res"]))
+    return dict(value=d, ours="agree to < 1e-9 relative" if d < 1e-9 else f"differ by {d:.1e} relative")

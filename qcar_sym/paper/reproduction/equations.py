@@ -1,0 +1,635 @@
+"""Specs for sec. 1, 2, 5, 6: Tab. 1 and the printed equations (evidence: notebook 01)."""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from qcar_sym import derivation as D
+from qcar_sym.analysis import linear
+from qcar_sym.analysis.controllability import matlab_ssdata
+from qcar_sym.formula.dimensions import format_dimension, term_dimensions
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.symbols import s, signal, sym, t
+from qcar_sym.paper import printed as paper
+
+from . import GIVEN, NOT_REPRODUCIBLE, Rounds, Same, Spec, Zero
+
+ORDER = 10
+NB = "01-equations-of-motion.ipynb"
+NB2 = "02-modes-and-poles.ipynb"
+NB3 = "03-stability-controllability-observability.ipynb"
+NB10 = "10-paper-errata.ipynb"
+
+
+def _fmt(coeffs) -> str:
+    return "[" + ", ".join(f"{c:.4g}" for c in coeffs) + "]"
+
+
+def _dims(expr) -> list[str]:
+    return sorted({format_dimension(d) for _, d in term_dimensions(sp.expand(expr))})
+
+
+def listing_rows(matrix: str) -> tuple[int, ...]:
+    """Entries per row of a MATLAB matrix literal ``[a b; c d]`` as typed."""
+    return tuple(len(r.split()) for r in matrix.strip().strip("[]").split(";"))
+
+
+@cache
+def _ctx() -> dict:
+    car = QuarterCar.paper()
+    eom = D.equations_of_motion()
+    M, C, K, E = D.mck()
+    A, B = D.state_space()
+    Z, _ = D.laplace_matrix()
+    num_zr, den = D.transfer_function("zk/zr")
+    return dict(car=car, eom=eom, M=M, C=C, K=K, E=E, A=A, B=B, Z=Z, num_zr=num_zr, den=den)
+
+
+def _p():
+    return tuple(sym(n) for n in ("m1", "m2", "cs", "k1", "k2"))
+
+
+def _tab1():
+    car = _ctx()["car"]
+    return dict(
+        value=tuple(car.as_dict().values()), ours=", ".join(f"{n}={v:g}" for n, v in car.as_dict().items())
+    )
+
+
+def _cs_label():
+    m1, m2, cs, k1, k2 = _p()
+    dim = format_dimension(term_dimensions(cs)[0][1])
+    return dict(value=dim, ours=f"cs has dimension {dim}")
+
+
+def _eq1(i):
+    def f():
+        d = paper.eq1()[i] - _ctx()["eom"][i]
+        d = sp.factor(d) if i == 0 else sp.simplify(d)
+        return dict(value=d, ours=f"printed - derived = {d}")
+
+    return f
+
+
+def _eq2():
+    c = _ctx()
+    fa, zr = signal("fa"), signal("zr")
+    derived = c["E"] * sp.Matrix([fa, zr])
+    d = paper.eq2_forcing() - derived  # judged by Zero (is_zero)
+    return dict(value=d, derived=derived, ours=f"right side {list(derived)}")
+
+
+def _mat(i, name):
+    def f():
+        printed = paper.eq3_5()[i]
+        d = printed - _ctx()[name]  # judged by Zero (is_zero)
+        return dict(value=d, printed=printed, ours=str(_ctx()[name].tolist()))
+
+    return f
+
+
+def _eq6():
+    road = _ctx()["E"][:, 1]
+    return dict(value=paper.eq6_road() - road, ours=str(road.tolist()))
+
+
+def _eq7():
+    A_, B_, v = sp.symbols("A B v", commutative=False)
+    lam = sp.Symbol("lambda")
+    z = v * sp.exp(lam * t)
+    printed = A_ * z - B_ * z  # eq. 7 as printed in our copy: A z - B z
+    dotted = A_ * z - B_ * sp.diff(z, t)  # with the overdot: A z - B z'
+    want = (A_ - lam * B_) * v  # eq. 9
+    d_printed = sp.expand(printed * sp.exp(-lam * t) - want)
+    d_dotted = sp.expand(dotted * sp.exp(-lam * t) - want)
+    return dict(value=d_printed, dotted=d_dotted, ours="A x = B x' with x = (z, z')")
+
+
+def _eq20():
+    zk = signal("zk")
+    A = _ctx()["A"]
+    x = sp.Matrix([zk, signal("zp"), sp.diff(zk, t), sp.diff(signal("zp"), t)])
+    printed = x[0] - x[2]  # "dzk/dt = x1 = x3": x1 = x3
+    dotted = sp.diff(x[0], t) - (A[0, :] * x)[0]  # x1' = x3 (row 1 of A)
+    return dict(value=printed, dotted=sp.simplify(dotted), ours="x1' = x3, x2' = x4")
+
+
+def _eq21():
+    m1, m2, cs, k1, k2 = _p()
+    zk, zp = signal("zk"), signal("zp")
+    x3p, _ = paper.eq21_first_form()
+    e = sp.expand(x3p)
+    damp = e.coeff(cs) * cs
+    dotted = e - damp + damp.subs({zk: sp.diff(zk, t), zp: sp.diff(zp, t)}, simultaneous=True)
+    eom = _ctx()["eom"][0]  # m1 zk'' + ... - fa = 0
+    derived = sp.solve(eom, sp.diff(zk, (t, 2)))[0]
+    return dict(
+        value=x3p - derived,
+        dotted=sp.simplify(dotted - derived),
+        dims=_dims(sp.diff(x3p, zk)),
+        ours=f"d(x3')/d(zk) printed mixes {_dims(sp.diff(x3p, zk))}",
+    )
+
+
+def _eq22():
+    A, B = _ctx()["A"], _ctx()["B"]
+    x = sp.Matrix(sp.symbols("x1:5"))
+    u = sp.Matrix(sp.symbols("fa zr"))
+    derived = (A[3, :] * x + B[3, :] * u)[0]
+    return dict(value=paper.eq22() - derived, ours=f"{list(A[3, :])} + {list(B[3, :])}")
+
+
+def _eq23():
+    Z = _ctx()["Z"]
+    x1, x2, xr = sp.symbols("x1 x2 xr")
+    k2 = sym("k2")
+    derived = Z * sp.Matrix([x1, x2]) - sp.Matrix([0, k2 * xr])
+    printed = sp.Matrix(paper.eq23())
+    return dict(value=(printed - derived).applyfunc(sp.expand), ours=str(Z.tolist()))
+
+
+def _eq24():
+    Z = _ctx()["Z"]
+    Zp, _ = paper.eq24()
+    return dict(
+        value=(Zp - Z).applyfunc(sp.expand),
+        swapped=(Zp[:, ::-1] - Z).applyfunc(sp.expand),
+        ours=str(Z.tolist()),
+    )
+
+
+def _eq25():
+    c = _ctx()
+    derived = c["num_zr"].as_expr() / c["den"].as_expr()
+    return dict(
+        value=paper.eq25() - derived,
+        ours=f"{sp.factor(c['num_zr'].as_expr())}/({c['den'].as_expr()})",
+    )
+
+
+def _eq25_label():
+    Z = _ctx()["Z"]
+    x1, x2, xr = sp.symbols("x1 x2 xr")
+    sol = sp.solve(list(Z * sp.Matrix([x1, x2]) - sp.Matrix([0, sym("k2") * xr])), [x1, x2])
+    x1_over_x2 = sp.factor(sp.cancel(sol[x1] / sol[x2]))
+    return dict(
+        value=paper.eq25() - x1_over_x2,
+        x1_over_x2=x1_over_x2,
+        ours="x1(s)/xr(s) = zk/zr",
+    )
+
+
+def _num_at_tab1():
+    car = _ctx()["car"]
+    num_n, den_n = linear.transfer_function(car, "zk/zr")
+    return num_n, den_n
+
+
+def _sec6_num():
+    m1, m2, cs, k1, k2 = _p()
+    num_n, _ = _num_at_tab1()
+    return dict(
+        value=tuple(num_n),
+        typed=_dims(k2 * k1 * cs),
+        right=_dims(_ctx()["den"].coeff_monomial(s)),
+        ours=_fmt(num_n),
+    )
+
+
+def _sec6_den():
+    _, den_n = _num_at_tab1()
+    return dict(value=tuple(den_n), ours=_fmt(den_n))
+
+
+def _sec6_laplace():
+    tab = {sym(k): v for k, v in paper.TAB1.items()}
+    lap = sp.Poly(sp.expand(paper.sec6_laplace_denominator().subs(tab)), s)
+    powers = sorted(paper.SEC6_LAPLACE_DEN, reverse=True)
+    coeffs = tuple(float(lap.coeff_monomial(s**k)) for k in powers)
+    _, den_n = _num_at_tab1()
+    return dict(value=coeffs, powers=powers, degree=lap.degree(), right=tuple(den_n), ours=str(lap.as_expr()))
+
+
+def _ssdata():
+    Am, _, Cm, _ = matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
+    return dict(value=(*Am[0], *Cm[0]), ours=f"A(1,:) = {_fmt(Am[0])}, C = {_fmt(Cm[0])}")
+
+
+def _sec5_tf():
+    car = _ctx()["car"]
+    n_k, dn = linear.transfer_function(car, "zk/fa")
+    n_p, _ = linear.transfer_function(car, "zp/fa")
+    # the exact zeros (MATLAB's e-16/e-17 round-off) are not compared
+    value = (n_k[0] / dn[0], n_k[2] / dn[0], n_p[0] / dn[0], *(dn / dn[0]))
+    return dict(value=value, ours=f"{_fmt(n_k / dn[0])}, {_fmt(n_p / dn[0])} / {_fmt(dn / dn[0])}")
+
+
+def _sec5_listing():
+    rows = listing_rows(paper.SEC5_LISTING_C)
+    return dict(value=rows, sec3=listing_rows(paper.SEC3_LISTING_C), ours=f"entries per row {list(rows)}")
+
+
+def _numbering():
+    printed = tuple(paper.EQUATION_NUMBERS)
+    missing = sorted(set(range(1, max(printed) + 1)) - set(printed))
+    return dict(value=printed, missing=missing, ours=f"missing {missing}" if missing else "consecutive")
+
+
+def _intro_optimised():
+    listed = dict(
+        kv.split("=") for kv in paper.SEC3_LISTING_PARAMETERS.replace(" ", "").strip(";").split(";")
+    )
+    used = {k: float(v) for k, v in listed.items()}
+    return dict(value=used == paper.TAB1, used=used, ours="sec. 3 uses Tab. 1 (the original car)")
+
+
+_SF = paper.SEC6_MATLAB_TF
+_tf = paper.SEC5_TF_FA
+_SEC5_PRINTED = (
+    paper.matlab_short(_tf["zk/fa"][0]),
+    paper.matlab_short(_tf["zk/fa"][2]),
+    paper.matlab_short(_tf["zp/fa"][0]),
+    *(paper.matlab_short(x) for x in _tf["den"]),
+)
+
+
+def _poly(coeffs) -> str:
+    """A printed polynomial in s, descending powers, MATLAB's 4 significant digits."""
+    n = len(coeffs) - 1
+    return "(" + " + ".join(f"{paper.matlab_short(c)} s^{n - i}" for i, c in enumerate(coeffs)) + ")"
+
+
+def specs() -> list[Spec]:
+    tab1 = paper.TAB1
+    label, unit = paper.TAB1_LABELS["cs"]
+    return [
+        Spec(
+            "intro-natural-frequencies",
+            "sec. 1",
+            "natural frequencies compared 'for the optimised model'",
+            paper.INTRO_NATURAL_FREQUENCIES,
+            _intro_optimised,
+            Same(False),
+            "The natural frequencies of sec. 3 are those of the optimised model.",
+            lambda c: (
+                "Sec. 3's listing uses "
+                + ", ".join(f"{k}={v:g}" for k, v in c["used"].items())
+                + ", which is Tab. 1 (the original car), not an optimised design of Tab. 3."
+            ),
+            f"{NB2} sec. 1",
+            kind="inconsistency",
+        ),
+        Spec(
+            "tab1",
+            "Tab. 1",
+            "parameters (SI)",
+            ", ".join(f"{k}={v:g}" for k, v in tab1.items()),
+            _tab1,
+            Same(tuple(tab1.values())),
+            "QuarterCar.paper() is Tab. 1 in SI units, used as printed.",
+            "QuarterCar.paper() differs from Tab. 1.",
+            f"{NB} sec. 1",
+            on_hold=GIVEN,
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+        Spec(
+            "tab1-cs-label",
+            "Tab. 1",
+            "description of cs",
+            f"cs: {label}, {tab1['cs']:g} {unit}",
+            _cs_label,
+            Same("1"),
+            "cs is dimensionless, a ratio.",
+            lambda c: (
+                f"Tab. 1 calls cs a '{label}' (a ratio is dimensionless) but gives it the unit {unit}: cs is a "
+                f"damping coefficient of dimension {c['value']}."
+            ),
+            f"{NB} sec. 1",
+            kind="inconsistency",
+        ),
+        Spec(
+            "eq1-body",
+            "eq. 1",
+            "body equation of motion",
+            "m1 zk'' = fa - k1(zk - zp) - cs(zp' - zk')",
+            _eq1(0),
+            Zero(),
+            "Identical to the derived body equation.",
+            lambda c: (
+                f"The damper term has the wrong sign: printed - derived = {c['value']}; Lagrange and Newton "
+                "both give -cs(zk' - zp')."
+            ),
+            f"{NB} sec. 3",
+            kind="derivation",
+        ),
+        Spec(
+            "eq1-wheel",
+            "eq. 1",
+            "wheel equation of motion",
+            "m2 zp'' = -fa + k1(zk - zp) + cs(zk' - zp') - k2(zp - zr)",
+            _eq1(1),
+            Zero(),
+            "Identical to the derived wheel equation.",
+            lambda c: f"Differs from the derived wheel equation by {c['value']}.",
+            f"{NB} sec. 3",
+            kind="derivation",
+        ),
+        Spec(
+            "eq2",
+            "eq. 2",
+            "matrix form M z'' + C z' + K z = fa",
+            "M z'' + C z' + K z = fa",
+            _eq2,
+            Zero(),
+            "The right side is fa in both rows, as derived.",
+            lambda c: (
+                f"The right side is {list(c['derived'])}, not fa in both rows: the actuator acts on the two "
+                "masses with opposite signs, and the road input (eq. 6) is missing."
+            ),
+            f"{NB} sec. 4",
+            kind="derivation",
+        ),
+        Spec(
+            "eq3",
+            "eq. 3",
+            "mass matrix",
+            "diag[mk, mp]",
+            _mat(0, "M"),
+            Zero(),
+            "Equals the derived M (mk, mp are the paper's other names for m1, m2).",
+            lambda c: f"Differs from the derived M by {c['value'].tolist()}.",
+            f"{NB} sec. 4",
+            kind="derivation",
+        ),
+        Spec(
+            "eq4",
+            "eq. 4",
+            "damping matrix",
+            "[cs -cs; -cs cs]",
+            _mat(1, "C"),
+            Zero(),
+            "Equals the derived C (the Jacobian of the damper forces).",
+            lambda c: f"Differs from the derived C by {c['value'].tolist()}.",
+            f"{NB} sec. 4",
+            kind="derivation",
+        ),
+        Spec(
+            "eq5",
+            "eq. 5",
+            "stiffness matrix",
+            "[k1 -k1; -k1 k1 + k21]",
+            _mat(2, "K"),
+            Zero(),
+            "Equals the derived K.",
+            lambda c: (
+                f"As printed in our copy K(2,2) is k1 + k21 (printed - derived = {c['value'][1, 1]}); "
+                "k21 is k2 with a stray digit (eq. 6 prints k1 + k2)."
+            ),
+            f"{NB} sec. 4",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq6",
+            "eq. 6",
+            "second-order matrix form with road input",
+            "... - [0; k2] zr = 0",
+            _eq6,
+            Zero(),
+            "The road enters the wheel row through k2, as derived.",
+            lambda c: f"The road column differs from the derived one by {c['value'].tolist()}.",
+            f"{NB} sec. 4",
+            kind="derivation",
+        ),
+        Spec(
+            "eq7",
+            "eq. 7",
+            "first-order form for free vibration",
+            "A z - B z = 0",
+            _eq7,
+            Zero(),
+            "With z = v exp(lambda t) it gives eq. 9.",
+            lambda c: (
+                "As printed in our copy both terms multiply z, and z = v exp(lambda t) gives "
+                f"(A - B) v, not eq. 9 (difference {c['value']}); with an overdot on the second z (A z - B z' = 0) "
+                f"the difference is {c['dotted']}: a lost overdot."
+            ),
+            f"{NB2} sec. 4",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq20",
+            "eq. 20",
+            "state definition",
+            "dzk/dt = x1 = x3",
+            _eq20,
+            Zero(),
+            "x1 = x3 holds.",
+            lambda c: (
+                f"As printed in our copy x1 = x3 equates zk and zk' (x1 - x3 = {c['value']}); with the lost "
+                f"overdot (x1' = x3) it is row 1 of the derived A (difference {c['dotted']})."
+            ),
+            f"{NB} sec. 5",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq21",
+            "eq. 21",
+            "x3' first form",
+            "... - cs/mk zk + cs/mk zp",
+            _eq21,
+            Zero(),
+            "Equals the derived x3'.",
+            lambda c: (
+                f"As printed in our copy the damper terms multiply zk, zp (d(x3')/d(zk) mixes {c['dims']}); "
+                f"with overdots on them printed - derived = {c['dotted']}: lost overdots."
+            ),
+            f"{NB} sec. 5",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq22",
+            "eq. 22",
+            "x4' in states",
+            "x4' = -fa/mp + k1/mp x1 - (k2+k1)/mp x2 + cs/mp x3 - cs/mp x4 + k2/mp zr",
+            _eq22,
+            Zero(),
+            "Equals row 4 of the derived A and B.",
+            lambda c: f"Differs from row 4 of the derived A, B by {c['value']}.",
+            f"{NB} sec. 5",
+            kind="derivation",
+        ),
+        Spec(
+            "sec5-tf",
+            "sec. 5",
+            "tf(sys) of the fa input, monic",
+            ", ".join(_poly(_tf[k]) for k in ("zk/fa", "zp/fa")) + " / " + _poly(_tf["den"]),
+            _sec5_tf,
+            Rounds(_SEC5_PRINTED),
+            "Agrees to the printed digits; the e-16/e-17 terms are MATLAB round-off of exact zeros.",
+            "Differs from the derived zk/fa, zp/fa.",
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "sec5-C-listing",
+            "sec. 5",
+            "output matrix C typed in the sec. 5 listing",
+            paper.SEC5_LISTING_C,
+            _sec5_listing,
+            Same((4, 4)),
+            "Two rows of four entries.",
+            lambda c: (
+                f"Rows of {' and '.join(map(str, c['value']))} entries: MATLAB rejects it; sec. 3 types "
+                f"{paper.SEC3_LISTING_C} (rows of {' and '.join(map(str, c['sec3']))}), which the printed tf(sys) needs."
+            ),
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "eq23",
+            "eq. 23",
+            "Laplace transform of the homogeneous equations",
+            "m1 s^2 x1 - k1 x2 + k1 x1 - cs s x2 + cs s x1 = 0; ...",
+            _eq23,
+            Zero(),
+            "Both lines equal Z(s) q - [0; k2] xr = 0.",
+            lambda c: f"Differs from Z(s) q - [0; k2] xr by {c['value'].tolist()}.",
+            f"{NB} sec. 7",
+            kind="derivation",
+        ),
+        Spec(
+            "eq24",
+            "eq. 24",
+            "Laplace-domain matrix",
+            str(paper.eq24()[0].tolist()),
+            _eq24,
+            Zero(),
+            "Equals M s^2 + C s + K.",
+            lambda c: (
+                "As printed in our copy the two columns are swapped; with the columns exchanged printed - "
+                f"derived = {c['swapped'].tolist()}."
+            ),
+            f"{NB} sec. 7",
+            kind="typesetting",
+        ),
+        Spec(
+            "eq25",
+            "eq. 25",
+            "transfer function body/road",
+            "k2(k1 + cs s)/(m2 m1 s^4 + (m1+m2) cs s^3 + [k2 m1 + (m1+m2) k1] s^2 + k2 cs s + k2 k1)",
+            _eq25,
+            Zero(),
+            "Symbolically equal to the derived zk/zr.",
+            lambda c: f"Differs from the derived zk/zr by {c['value']}.",
+            f"{NB} sec. 8",
+            kind="derivation",
+        ),
+        Spec(
+            "eq25-label",
+            "eq. 25",
+            "what eq. 25 is the ratio of",
+            "F(s) = x1(s)/x2(s)",
+            _eq25_label,
+            Zero(),
+            "The expression is x1/x2.",
+            lambda c: f"The expression is body over road (x1/xr, eq. 24's xr); x1/x2 is {c['x1_over_x2']}.",
+            f"{NB} sec. 8",
+            kind="inconsistency",
+        ),
+        Spec(
+            "sec6-num",
+            "sec. 6",
+            "MATLAB numerator of eq. 25 at Tab. 1",
+            " s + ".join(paper.matlab_short(x) for x in _SF["num"]),
+            _sec6_num,
+            Rounds(tuple(paper.matlab_short(x) for x in _SF["num"])),
+            "The listing's numerator is eq. 25's at Tab. 1.",
+            lambda c: (
+                f"The listing types [{' '.join(_SF['num_code'])}] for [k2*cs k2*k1]; k2 k1 cs has {c['typed']} "
+                f"where {c['right']} is required."
+            ),
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "sec6-den",
+            "sec. 6",
+            "MATLAB denominator at Tab. 1",
+            " + ".join(paper.matlab_short(x) for x in _SF["den"]),
+            _sec6_den,
+            Rounds(tuple(paper.matlab_short(x) for x in _SF["den"])),
+            lambda c: (
+                f"Rounds to the printed 4 significant digits ({c['value'][2]:.0f} prints as "
+                f"{paper.matlab_short(_SF['den'][2])})."
+            ),
+            "Differs from eq. 25's denominator at Tab. 1.",
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "sec6-laplace",
+            "sec. 6",
+            "laplace(F) printout",
+            " + ".join(f"{v} s^{k}" for k, v in paper.SEC6_LAPLACE_DEN.items()),
+            _sec6_laplace,
+            Rounds(tuple(paper.SEC6_LAPLACE_DEN.values())),
+            "The printout expands the listing's F.",
+            lambda c: (
+                f"The listing's parenthesis closes after the s^2 coefficient, giving a degree-{c['degree']} "
+                f"denominator (eq. 25 has degree 4); even so its s^1 and s^0 coefficients are {c['value'][-2]:.3g} and "
+                f"{c['value'][-1]:.3g}, the printout {float(paper.SEC6_LAPLACE_DEN[1]):.3g} and "
+                f"{float(paper.SEC6_LAPLACE_DEN[0]):.3g}."
+            ),
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "sec6-names",
+            "sec. 6",
+            "variable assigned and displayed in the tf listing",
+            f"{paper.SEC6_LISTING_NAMES['assigned']}=tf(...); >> {paper.SEC6_LISTING_NAMES['displayed']}",
+            lambda: dict(
+                value=paper.SEC6_LISTING_NAMES["displayed"],
+                ours=f"assigned {paper.SEC6_LISTING_NAMES['assigned']}, displayed {paper.SEC6_LISTING_NAMES['displayed']}",
+            ),
+            Same(paper.SEC6_LISTING_NAMES["assigned"]),
+            "The listing displays the variable it assigns.",
+            lambda c: (
+                f"The listing assigns {paper.SEC6_LISTING_NAMES['assigned']} but displays {c['value']}: as typed "
+                "it fails (F is undefined) or shows an F the listing does not compute."
+            ),
+            f"{NB} sec. 9",
+            kind="listing",
+        ),
+        Spec(
+            "sec6-ssdata",
+            "sec. 6",
+            "ssdata(G): A row 1 and C",
+            "A(1,:) = ["
+            + " ".join(paper.SEC6_SSDATA["A0"])
+            + "], C = ["
+            + " ".join(paper.SEC6_SSDATA["C"])
+            + "]",
+            _ssdata,
+            Rounds((*paper.SEC6_SSDATA["A0"], *paper.SEC6_SSDATA["C"])),
+            "Checks consistency with the listing, not the model: MATLAB's balanced companion realisation of the "
+            "typed num/den (with the wrong numerator) reproduces the printout.",
+            "The printout is not MATLAB's realisation of the typed num/den.",
+            f"{NB3} sec. 6",
+            kind="listing",
+        ),
+        Spec(
+            "numbering",
+            "sec. 3",
+            "equation numbers",
+            ", ".join(map(str, paper.EQUATION_NUMBERS)),
+            _numbering,
+            Same(tuple(range(1, max(paper.EQUATION_NUMBERS) + 1))),
+            "Consecutive.",
+            lambda c: f"As printed in our copy there is no eq. {' or eq. '.join(map(str, c['missing']))}.",
+            f"{NB10} sec. 3",
+            kind="typesetting",
+        ),
+    ]

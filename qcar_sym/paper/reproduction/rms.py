@@ -1,0 +1,861 @@
+"""Reproduction rows of sec. 10, 11 and 13: eq. 28-33, Tab. 3 and the conclusions' claims."""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import sympy as sp
+
+from qcar_sym.paper import printed_rms as paper_rms
+from qcar_sym.road.psd import N0 as _N0
+
+from . import GIVEN, NOT_REPRODUCIBLE, Above, AtMost, Near, NonZero, Rounds, Same, Spec, Zero, as_printed
+
+ORDER = 40
+
+NB06 = "notebooks/06-random-road-and-rms.ipynb"
+NB07 = "notebooks/07-design-optimisation.ipynb"
+
+
+def _f(x) -> float:
+    return float(f"{x:.6g}")
+
+
+@cache
+def _ctx() -> dict:
+    from qcar_sym.paper import optimise as O
+
+    q = paper_rms.paper_intensity()
+    ga = O.ga(O.Problem(), **GA_SETTINGS)
+    return dict(
+        q=q,
+        O=O,
+        sqp_exact=O.sqp(O.Problem()),
+        sqp_paper=O.sqp(O.Problem(objective="paper")),
+        ga=ga,
+        ga_gens=ga.nit - 1,
+    )
+
+
+#: Our GA settings (the paper states none).
+GA_SETTINGS = {"seed": 1, "pop_size": 30, "n_gen": 40}
+_STATED = f"seed {GA_SETTINGS['seed']}, pop {GA_SETTINGS['pop_size']} x {GA_SETTINGS['n_gen']} gen stated"
+_NAMES = ("m1", "m2", "cs", "k1", "k2")
+
+
+def _design(label: str):
+    from qcar_sym.models.params import QuarterCar
+
+    return QuarterCar(**{n: float(paper_rms.TAB3[label][n]) for n in _NAMES})
+
+
+def _eq28():
+    from qcar_sym.road import psd as road
+
+    n0 = road.N0
+    ratio = road.spatial_psd(2 * n0, 1.0) / road.spatial_psd(n0, 1.0)  # one octave above n0
+    return dict(value=ratio, ours=f"Gq({2 * n0:g})/Gq({n0:g}) = {ratio:.2f} (w = {road.W:g})")
+
+
+def _sec11_R():
+    from qcar_sym.formula.dimensions import format_dimension
+    from qcar_sym.road import psd as road
+
+    R_dim = format_dimension(_R_dimension())
+    return dict(
+        value=R_dim,
+        ours=f"{paper_rms.PAPER_R:.1e} {R_dim} (Gq(n0) = {road.gq_from_coefficient(paper_rms.PAPER_R):.3e} m^3)",
+    )
+
+
+def _R_dimension():
+    """Dimension R needs so that pi R V x (exact travel bracket, in s) is a variance in m^2."""
+    from ..rms_compare import exact_bracket, rational_dimension
+
+    bracket = rational_dimension(exact_bracket("suspension_travel"))  # s
+    # m^2 = [R] [V] [bracket] = [R] (m/s) s  ->  [R] = m
+    m2 = (0, 2, 0)
+    v = (0, 1, -1)
+    return tuple(a - b - c for a, b, c in zip(m2, v, bracket, strict=True))
+
+
+def _formula(name, eq):
+    from ..rms_compare import exact_bracket
+
+    def f():
+        diff = sp.simplify(paper_rms.bracket(eq) - exact_bracket(name))
+        return dict(value=diff, ours=f"pi R V [{exact_bracket(name)}]" + (" (and / g^2)" if eq == 31 else ""))
+
+    return f
+
+
+def _eq32():
+    return dict(
+        value=sp.simplify(paper_rms.bracket(32) - paper_rms.bracket(29)), ours="eq. 29 (same expression)"
+    )
+
+
+def _limit_a():
+    lim = float(paper_rms.EQ33_LIMITS["a"])
+    return dict(value=_printed_tyre_min(), lim=lim, ours=lim)
+
+
+def _limit_b():
+    c = _ctx()
+    used = c["O"].Problem().b
+    return dict(value=used, travel_max=_exact_travel_max(c["q"]), ours=used)
+
+
+def _bounds(n):
+    def f():
+        from qcar_sym.paper import optimise as O
+
+        ratios = {m: float(hi) / float(lo) for m, (lo, hi) in paper_rms.EQ33_BOUNDS.items()}
+        others = max(v for m, v in ratios.items() if m != n)
+        return dict(
+            value=ratios[n],
+            others=others,
+            used=tuple(O.BOUNDS[n]),
+            ours=f"{O.BOUNDS[n][0]:g} .. {O.BOUNDS[n][1]:g}",
+        )
+
+    return f
+
+
+def _given_bounds(n):
+    def f():
+        from qcar_sym.paper import optimise as O
+
+        lo, hi = paper_rms.EQ33_BOUNDS[n]
+        return dict(value=tuple(O.BOUNDS[n]), ours=f"{O.BOUNDS[n][0]:g} .. {O.BOUNDS[n][1]:g}")
+
+    return f
+
+
+def _x0():
+    import numpy as np
+
+    c = _ctx()
+    from qcar_sym.paper import optimise as O
+
+    x0 = float(paper_rms.TAB3["sqp"]["initial"].strip("[]").split()[0])
+    outside = [n for n, (lo, hi) in O.BOUNDS.items() if not lo <= x0 <= hi]
+    r = O.sqp(O.Problem(), x0=np.full(5, x0))  # SLSQP clips the start to the box
+    d = max(abs(r.x[n] - c["sqp_exact"].x[n]) / (O.BOUNDS[n][1] - O.BOUNDS[n][0]) for n in O.BOUNDS)
+    return dict(
+        value=d,
+        x0=x0,
+        outside=outside,
+        ours="outside every bound"
+        if len(outside) == len(O.BOUNDS)
+        else f"outside the bounds of {', '.join(outside)}",
+    )
+
+
+def _sqp(n):
+    def f():
+        c = _ctx()
+        return dict(value=c["sqp_exact"].x[n], paper_obj=c["sqp_paper"].x[n], ours=_f(c["sqp_exact"].x[n]))
+
+    return f
+
+
+def _ga(n):
+    def f():
+        c = _ctx()
+        return dict(value=c["ga"].x[n], ours=_f(c["ga"].x[n]))
+
+    return f
+
+
+def _sigma(label):
+    def f():
+        from qcar_sym.analysis.rms import rms
+
+        q = _ctx()["q"]
+        design = _design(label)
+        exact = rms(design, q)["body_acc"]
+        eq29 = rms(design, q, variant="paper")["body_acc"]
+        printed = float(paper_rms.TAB3[label]["sigma"])
+        need = {k: paper_rms.PAPER_R * (printed / v) ** 2 for k, v in (("exact", exact), ("eq. 29", eq29))}
+        best = min(
+            (
+                (k, name, v * math.sqrt(fac))
+                for k, v in (("exact", exact), ("eq. 29", eq29))
+                for name, fac in _R_READINGS.items()
+            ),
+            key=lambda t: abs(t[2] / printed - 1),
+        )
+        return dict(value=exact, eq29=eq29, need=need, best=best, printed=printed, ours=_f(exact))
+
+    return f
+
+
+def _sigma_reason(label):
+
+    def f(c):
+        natural = abs(c["best"][2] / c["printed"] - 1) <= 1e-3
+        best = c["best"]
+        return (
+            f"At the paper's {label.upper()} design the exact RMS is {c['value']:.4f} and eq. 29 gives "
+            f"{c['eq29']:.4f} m/s^2 (R = {paper_rms.PAPER_R:.1e}, V = {paper_rms.PAPER_SPEED:g}), not {c['printed']:.4f}; "
+            f"sigma scales with sqrt(R), and {'the reading' if natural else 'no natural reading of R'} (m vs m^3, "
+            f"one- vs two-sided PSD, 2 pi factors) gives {c['printed']:.3f}"
+            + (
+                f" ({best[1]}, {best[0]}: {best[2]:.4f})"
+                if natural
+                else f" (nearest: {best[1]} with {best[0]}, {best[2]:.4f}); it would need R = "
+                f"{c['need']['exact']:.3g} (exact) or {c['need']['eq. 29']:.3g} (eq. 29) instead of "
+                f"{paper_rms.PAPER_R:.1e}."
+            )
+        )
+
+    return f
+
+
+def _counts(which):
+    def f():
+        c = _ctx()
+        ours = c["sqp_exact"].nit if which == "sqp" else c["ga_gens"]
+        return dict(value=ours, ours=ours)
+
+    return f
+
+
+def _sec13_count(which):
+    key = {"sqp": "sqp_iterations", "ga": "ga_generations"}[which]
+
+    def f():
+        c = _ctx()
+        ours = c["sqp_exact"].nit if which == "sqp" else c["ga_gens"]
+        return dict(value=paper_rms.SEC13_CLAIMS[key], ours=ours)
+
+    return f
+
+
+def _peak(i):
+    def f():
+        from qcar_sym.models.params import QuarterCar
+
+        base, opt = _peaks(QuarterCar.paper()), _peaks(_design("sqp"))
+        red = round(100 * (1 - opt[i] / base[i]), 1) + 0.0  # no -0.0
+        return dict(value=red, ours=f"{red:.1f}%")
+
+    return f
+
+
+def _peak_reason(i, what, claim):
+    def f(c):
+        change = -c["value"]
+        verb = (
+            "leaves the peak of " + what + " unchanged (to 0.1 %)"
+            if change == 0
+            else f"{'raises' if change > 0 else 'lowers'} the peak of {what} by {abs(change):.1f} %"
+        )
+        return f"Tab. 3's SQP design {verb} against Tab. 1, not the claimed {claim} reduction."
+
+    return f
+
+
+def _decrease():
+    from qcar_sym.analysis.rms import rms
+    from qcar_sym.models.params import QuarterCar
+
+    q = _ctx()["q"]
+    base = rms(QuarterCar.paper(), q)["body_acc"]
+    out = {lab: 100 * (rms(_design(lab), q)["body_acc"] / base - 1) for lab in ("sqp", "ga")}
+    return dict(
+        value=max(out.values()), change=out, base=base, ours=f"SQP {out['sqp']:+.2f} %, GA {out['ga']:+.2f} %"
+    )
+
+
+def _constraints():
+    from qcar_sym.analysis.rms import rms
+
+    q = _ctx()["q"]
+    a, b = (float(paper_rms.EQ33_LIMITS[k]) for k in ("a", "b"))
+    out = {}
+    for lab in ("sqp", "ga"):
+        ex, pa = rms(_design(lab), q), rms(_design(lab), q, variant="paper")
+        out[lab] = dict(
+            exact=(ex["tyre_load_ratio"], ex["suspension_travel"]),
+            paper=(pa["tyre_load_ratio"], pa["suspension_travel"]),
+        )
+    worst = max(max(v["exact"][0] / a, v["exact"][1] / b) for v in out.values())
+    worst_paper = max(max(v["paper"][0] / a, v["paper"][1] / b) for v in out.values())
+    return dict(
+        value=worst,
+        worst_paper=worst_paper,
+        out=out,
+        a=a,
+        b=b,
+        ours=f"largest constraint ratio {worst:.3f} (exact), {worst_paper:.2f} (eq. 30-31 as printed)",
+    )
+
+
+#: (speed, road-coefficient) factors on the paper's V and R at which the sec. 13 claim is checked.
+SPEED_ROAD_CASES = ((1, 1), (0.5, 1), (0.25, 1), (1, 2), (1, 2.5), (1, 4))
+
+
+def _speed_road():
+    from qcar_sym.analysis.rms import intensity
+    from qcar_sym.paper import optimise as O
+
+    cases = [(paper_rms.PAPER_SPEED * f, paper_rms.PAPER_R * g) for f, g in SPEED_ROAD_CASES]
+    results = [O.sqp(O.Problem(q=intensity(v, road_coefficient=r))) for v, r in cases]
+    feasible = [(c, r.x) for c, r in zip(cases, results, strict=True) if r.feasible]
+    infeasible = [c for c, r in zip(cases, results, strict=True) if not r.feasible]
+    xs = [x for _, x in feasible]
+    rel = {
+        n: (max(x[n] for x in xs) - min(x[n] for x in xs)) / (O.BOUNDS[n][1] - O.BOUNDS[n][0]) for n in _NAMES
+    }
+    return dict(
+        value=rel["m2"],
+        rel=rel,
+        m2=sorted({round(x["m2"], 3) for x in xs}),
+        cases=[c for c, _ in feasible],
+        infeasible=infeasible,
+        ours="spread of the optimum over (V, R), % of range: "
+        + ", ".join(f"{n} {100 * rel[n]:.1f}" for n in _NAMES),
+    )
+
+
+def _speed_road_reason(c) -> str:
+    cases = "; ".join(f"V = {v:g} m/s, R = {r:.3g}" for v, r in c["cases"])
+    moved = [n for n, r in c["rel"].items() if r > SPREAD_TOL]
+    text = (
+        f"At every feasible case tried ({cases}) the exact SQP optimum "
+        + (f"moves in {', '.join(moved)}" if moved else "is the same design")
+        + f"; m2 is {', '.join(f'{m:g}' for m in c['m2'])}"
+    )
+    if c["infeasible"]:
+        text += (
+            "; at "
+            + "; ".join(f"V = {v:g} m/s, R = {r:.3g}" for v, r in c["infeasible"])
+            + " SLSQP finds no design within the eq. 33 limits"
+        )
+    return text + ". The paper shows no such experiment."
+
+
+def _ga_cost():
+    c = _ctx()
+    ratio = c["ga"].nfev / c["sqp_exact"].nfev
+    return dict(
+        value=ratio,
+        ga=c["ga"].nfev,
+        sqp=c["sqp_exact"].nfev,
+        ours=f"GA {c['ga'].nfev} evaluations, SQP {c['sqp_exact'].nfev}",
+    )
+
+
+def _intro_sws():
+    return dict(
+        value=paper_rms.EQ33_DIRECTION["b"], ours=f"eq. 33: sigma_fd {paper_rms.EQ33_DIRECTION['b']} b"
+    )
+
+
+def specs() -> list[Spec]:
+    """One spec per printed number or equation of sec. 10, 11 and 13 (``ours`` computed at run time)."""
+    from qcar_sym.road import psd as road
+
+    claims = paper_rms.SEC13_CLAIMS
+    tab3 = paper_rms.TAB3
+    out = [
+        Spec(
+            "intro-sws",
+            "sec. 1",
+            "'if the SWS is too small, the sprung mass will strike the un-sprung mass'",
+            paper_rms.INTRO_SWS,
+            _intro_sws,
+            Same(">="),
+            "The constraint bounds the working space from below, as the sentence requires.",
+            lambda c: (
+                f"Eq. 33 bounds the working space from above (sigma_fd {c['value']} b): the masses strike "
+                "when the working space is too large, not too small."
+            ),
+            f"{NB07} section 1",
+            kind="inconsistency",
+        ),
+        Spec(
+            "intro-dtl",
+            "sec. 1",
+            "'if the DTL is greater than the static tire load, the tires will bounce off the road'",
+            paper_rms.INTRO_DTL,
+            lambda: dict(
+                value=float(paper_rms.EQ33_LIMITS["a"]),
+                ours=f"eq. 33: sigma_Fd/G <= {paper_rms.EQ33_LIMITS['a']}",
+            ),
+            AtMost(1.0),
+            lambda c: (
+                f"Consistent with eq. 33: the RMS dynamic load is kept below {c['value']:g} of the static load "
+                "G, so the tyre stays on the road."
+            ),
+            lambda c: f"Eq. 33 allows an RMS dynamic load of {c['value']:g} G, above the static load.",
+            f"{NB07} section 1",
+            kind="inconsistency",
+        ),
+        Spec(
+            "eq28",
+            "sec. 10, eq. 28",
+            "road PSD Gq(n) = Gq(n0) (n/n0)^-w",
+            "Gq(n0)(n/n0)^-w",
+            _eq28,
+            Near(2.0**-road.W, 1e-12),  # Gq(2 n0)/Gq(n0) = 2^-w
+            f"Standard ISO 8608 form; with w = {road.W:g} it is white road velocity of intensity "
+            "2 pi^2 n0^2 Gq(n0) V.",
+            "Our road PSD does not have the printed form.",
+            f"{NB06} section 1",
+            kind="derivation",
+        ),
+    ]
+    out += [
+        Spec(
+            "sec11_R",
+            "sec. 11",
+            "irregularity coefficient R",
+            f"{paper_rms.SEC11_R} {paper_rms.SEC11_R_UNIT}",
+            _sec11_R,
+            Same(paper_rms.SEC11_R_UNIT),
+            "The printed unit gives the variances their units.",
+            lambda c: (
+                f"In pi R V, R must have the unit {c['value']} for the variances to have their units; the "
+                f"printed {paper_rms.SEC11_R_UNIT} is wrong."
+            ),
+            f"{NB06} section 4",
+            kind="derivation",
+        ),
+        Spec(
+            "sec11_V",
+            "sec. 11",
+            "speed V",
+            paper_rms.SEC11_SPEED + " m/s",
+            lambda: dict(value=paper_rms.PAPER_SPEED),
+            Same(float(paper_rms.SEC11_SPEED)),
+            "Used as given.",
+            "Our speed differs from the printed one.",
+            f"{NB06} section 6",
+            on_hold=GIVEN,
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+    ]
+    for name, eq in (("body_acc", 29), ("suspension_travel", 30), ("tyre_load_ratio", 31)):
+        out.append(
+            Spec(
+                f"eq{eq}",
+                f"sec. 10, eq. {eq}",
+                f"RMS {name} formula",
+                f"pi R V [{paper_rms.bracket(eq)}]",
+                _formula(name, eq),
+                Zero(),
+                "Equal to the exact variance.",
+                _formula_reason(name, eq),
+                f"{NB06} section 4",
+                kind="derivation",
+            )
+        )
+    out += [
+        Spec(
+            "eq32",
+            "sec. 11, eq. 32",
+            "objective",
+            "eq. 29",
+            _eq32,
+            NonZero(),
+            "The objective is a new expression.",
+            "The objective repeats eq. 29 and its wrong first term.",
+            f"{NB06} section 4",
+            kind="derivation",
+        ),
+        Spec(
+            "eq33_a",
+            "sec. 11, eq. 33",
+            "constraint limit a",
+            paper_rms.EQ33_LIMITS["a"],
+            _limit_a,
+            AtMost(float(paper_rms.EQ33_LIMITS["a"])),
+            lambda c: (
+                f"With eq. 31 as printed sigma_Fd/G >= {c['value']:.3f} in the box: a = {c['lim']:g} is attainable."
+            ),
+            lambda c: (
+                f"With eq. 31 as printed sigma_Fd/G >= {c['value']:.3f} in the whole box (its minimum over "
+                f"the bounds), so a = {c['lim']:g} is infeasible, yet Tab. 3 reports optima."
+            ),
+            f"{NB07} section 1",
+            kind="inconsistency",
+        ),
+        Spec(
+            "eq33_b",
+            "sec. 11, eq. 33",
+            "constraint limit b",
+            paper_rms.EQ33_LIMITS["b"],
+            _limit_b,
+            Same(float(paper_rms.EQ33_LIMITS["b"])),
+            lambda c: (
+                f"Used as printed; the working-space limit {c['value']:g} m is "
+                f"{'inactive at every design of the box' if c['travel_max'] < c['value'] else 'active somewhere in the box'}"
+                f": the exact RMS travel is at most {c['travel_max']:.4f} m there (m1, m2 upper, cs lower)."
+            ),
+            "Our limit differs from the printed one.",
+            f"{NB07} section 1",
+            on_hold=GIVEN,
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+    ]
+    for n, (lo, hi) in paper_rms.EQ33_BOUNDS.items():
+        if n == "k1":
+            out.append(
+                Spec(
+                    f"eq33_{n}",
+                    "sec. 11, eq. 33",
+                    f"bounds of {n}",
+                    f"{lo} <= {n} <= {hi}",
+                    _bounds(n),
+                    AtMost(BOUND_RATIO_LIMIT),
+                    "Used as printed.",
+                    lambda c, hi=hi: (
+                        f"As printed in our copy the upper bound {hi} is {c['value']:.1f} x the lower one "
+                        f"(the others at most {c['others']:.2f} x); Tab. 3's SQP k1 = {tab3['sqp']['k1']} and GA k1 = "
+                        f"{float(tab3['ga']['k1']):.1f} sit at {float(hi) / 10:g}, which supports an upper bound of "
+                        f"{float(hi) / 10:g} (a digit too many)."
+                    ),
+                    f"{NB07} section 1",
+                    kind="typesetting",
+                )
+            )
+        else:
+            out.append(
+                Spec(
+                    f"eq33_{n}",
+                    "sec. 11, eq. 33",
+                    f"bounds of {n}",
+                    f"{lo} <= {n} <= {hi}",
+                    _given_bounds(n),
+                    Same((float(lo), float(hi))),
+                    "Used as printed.",
+                    "Our bounds differ from the printed ones.",
+                    f"{NB07} section 1",
+                    on_hold=GIVEN,
+                    on_fail=NOT_REPRODUCIBLE,
+                )
+            )
+    out.append(
+        Spec(
+            "tab3_x0",
+            "sec. 11, Tab. 3",
+            "initial values",
+            tab3["sqp"]["initial"],
+            _x0,
+            AtMost(SPREAD_TOL),
+            lambda c: (
+                f"The start {c['x0']:g} lies outside the bounds of {len(c['outside'])} of 5 variables: poor "
+                "practice that fmincon repairs (it moves the start into the box); from the clipped start SLSQP reaches "
+                f"the same optimum (within {SPREAD_TOL:.0e} of each range), so the result does not depend on it."
+            ),
+            lambda c: (
+                f"From the clipped start {c['x0']:g} SLSQP ends {c['value']:.1e} of the range away from the "
+                "optimum found from the box centre: the start matters."
+            ),
+            f"{NB07} section 1",
+            on_fail=NOT_REPRODUCIBLE,
+        )
+    )
+    for n in ("m1", "m2", "k2", "k1", "cs"):
+        p = tab3["sqp"][n]
+        out.append(
+            Spec(
+                f"tab3_sqp_{n}",
+                "sec. 11, Tab. 3",
+                f"SQP optimum {n}",
+                p,
+                _sqp(n),
+                Rounds(p),
+                lambda c, p=p, n=n: (
+                    f"Ours {as_printed(c['value'], p)} rounds to the printed {p}; "
+                    f"{_bound_text(n, c['value'])}."
+                ),
+                lambda c, p=p, n=n: (
+                    f"Exact optimum {c['value']:.1f} ({_bound_text(n, c['value'])}), eq. 32 optimum "
+                    f"{c['paper_obj']:.1f}; neither rounds to the printed {p}."
+                ),
+                f"{NB07} section 5",
+                on_fail=NOT_REPRODUCIBLE,
+            )
+        )
+    for n in ("m1", "m2", "k2", "k1", "cs"):
+        p = tab3["ga"][n]
+        out.append(
+            Spec(
+                f"tab3_ga_{n}",
+                "sec. 11, Tab. 3",
+                f"GA optimum {n}",
+                p,
+                _ga(n),
+                Rounds(p),
+                lambda c, p=p: f"Ours {c['value']:.6g} ({_STATED}) rounds to the printed {p}.",
+                lambda c, p=p, n=n: (
+                    f"Ours {c['value']:.6g} ({_STATED}), {100 * abs(c['value'] / float(p) - 1):.2f} % "
+                    f"from the printed {float(p):.6g}; a GA optimum is not reproducible to printed digits; ours "
+                    f"{_bound_text(n, c['value'])}, the paper's {_bound_text(n, float(p))}."
+                ),
+                f"{NB07} section 5",
+                on_fail=NOT_REPRODUCIBLE,
+            )
+        )
+    for label in ("sqp", "ga"):
+        out.append(
+            Spec(
+                f"tab3_{label}_sigma",
+                "sec. 11, Tab. 3",
+                f"{label.upper()} sigma (at the paper's {label.upper()} design)",
+                tab3[label]["sigma"],
+                _sigma(label),
+                Rounds(tab3[label]["sigma"]),
+                _sigma_reason(label),
+                _sigma_reason(label),
+                f"{NB06} section 6",
+                on_fail=NOT_REPRODUCIBLE,
+            )
+        )
+    out += [
+        Spec(
+            "tab3_sqp_count",
+            "sec. 11, Tab. 3",
+            "SQP iterations",
+            tab3["sqp"]["count"],
+            _counts("sqp"),
+            Same(int(tab3["sqp"]["count"])),
+            "Same count.",
+            lambda c: (
+                f"Ours {c['value']} SLSQP iterations from the box centre (scaled, exact gradients); counts "
+                f"depend on start and implementation; the paper's own conclusions say {claims['sqp_iterations']}."
+            ),
+            f"{NB07} section 2",
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+        Spec(
+            "tab3_ga_count",
+            "sec. 11, Tab. 3",
+            "GA generations",
+            tab3["ga"]["count"],
+            _counts("ga"),
+            Same(int(tab3["ga"]["count"])),
+            "Same count.",
+            lambda c: (
+                f"Ours runs a fixed {c['value']} generations (pop {GA_SETTINGS['pop_size']}); the paper states "
+                f"no GA settings or stopping rule; the conclusions say {claims['ga_generations']}."
+            ),
+            f"{NB07} section 4",
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+        Spec(
+            "sec11-ga-cost",
+            "sec. 11",
+            "'the GA ... finds the global optimum with minimum number of computational operations'",
+            paper_rms.GA_CLAIMS["sec11"],
+            _ga_cost,
+            AtMost(1.0),
+            lambda c: f"Our GA needs {c['ga']} evaluations, SQP {c['sqp']}.",
+            lambda c: (
+                f"Our GA needs {c['ga']} objective evaluations, SLSQP {c['sqp']} ({c['value']:.0f} x fewer), "
+                f"as the introduction itself says ('{paper_rms.GA_CLAIMS['intro']}'); and Tab. 3's GA sigma "
+                f"{float(tab3['ga']['sigma']):.5f} is above the SQP's {float(tab3['sqp']['sigma']):.5f}."
+            ),
+            f"{NB07} section 4",
+            kind="inconsistency",
+        ),
+        Spec(
+            "sec13_sqp",
+            "sec. 13",
+            "SQP iterations",
+            claims["sqp_iterations"],
+            _sec13_count("sqp"),
+            Same(tab3["sqp"]["count"]),
+            "Agrees with Tab. 3.",
+            lambda c: f"Contradicts Tab. 3 ({tab3['sqp']['count']}); ours {c['ours']}.",
+            f"{NB07} section 5",
+            kind="inconsistency",
+        ),
+        Spec(
+            "sec13_ga",
+            "sec. 13",
+            "GA generations",
+            claims["ga_generations"],
+            _sec13_count("ga"),
+            Same(tab3["ga"]["count"]),
+            "Agrees with Tab. 3.",
+            lambda c: f"Contradicts Tab. 3 ({tab3['ga']['count']}); ours {c['ours']}.",
+            f"{NB07} section 5",
+            kind="inconsistency",
+        ),
+        Spec(
+            "sec13-decrease",
+            "sec. 13",
+            f"'{claims['acceleration_decreases']}' (RMS, Tab. 3 vs Tab. 1)",
+            claims["acceleration_decreases"],
+            _decrease,
+            AtMost(0.0, strict=True),
+            lambda c: (
+                f"The exact RMS body acceleration falls from {c['base']:.4f} m/s^2 by "
+                f"{-c['change']['sqp']:.2f} % (SQP) and {-c['change']['ga']:.2f} % (GA): a decrease, if a small one."
+            ),
+            lambda c: (
+                f"The exact RMS body acceleration changes by {c['change']['sqp']:+.2f} % (SQP) and "
+                f"{c['change']['ga']:+.2f} % (GA)."
+            ),
+            f"{NB07} section 6",
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+        Spec(
+            "sec13-constraints",
+            "sec. 13",
+            "'the working space and dynamic tire load satisfy the constraints' (Tab. 3 designs)",
+            claims["constraints_satisfied"],
+            _constraints,
+            AtMost(1.0),
+            lambda c: (
+                f"With the exact RMS both Tab. 3 designs satisfy them (largest ratio to its limit "
+                f"{c['value']:.3f}); with eq. 30-31 as printed they would not ({c['worst_paper']:.2f} x a limit)."
+            ),
+            lambda c: f"A constraint is violated ({c['value']:.3f} x its limit).",
+            f"{NB07} section 6",
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+        Spec(
+            "sec13-speed-road",
+            "sec. 13",
+            "'different speed and road irregularity have different requirements ..., in particular the un-sprung mass'",
+            claims["speed_road"],
+            _speed_road,
+            Above(SPREAD_TOL),
+            _speed_road_reason,
+            _speed_road_reason,
+            f"{NB07} section 7",
+            on_fail=NOT_REPRODUCIBLE,
+        ),
+    ]
+    peaks = (
+        ("sec13_disp", "|zk/zr|", claims["body_displacement_peak_reduction"]),
+        ("sec13_acc", "|s^2 zk/zr|", claims["body_acceleration_peak_reduction"]),
+    )
+    for i, (key, what, claim) in enumerate(peaks):
+        out.append(
+            Spec(
+                key,
+                "sec. 13",
+                f"peak body {'displacement' if i == 0 else 'acceleration'} reduction",
+                claim,
+                _peak(i),
+                Rounds(claim),
+                _peak_reason(i, what, claim),
+                _peak_reason(i, what, claim),
+                f"{NB07} section 6",
+                on_fail=NOT_REPRODUCIBLE,
+            )
+        )
+    return out
+
+
+#: Relative spread (of the variable's range) below which an optimum coordinate counts as unchanged.
+SPREAD_TOL = 1e-6
+#: k1's range ratio above which eq. 33's bound is judged a misprint (the others are at most 1.33).
+BOUND_RATIO_LIMIT = 5.0
+
+#: Dimension of the intensity q = pi R V (R in m): m^2/s.
+Q_DIMENSION = (0, 2, -1)
+
+
+def _formula_reason(name: str, eq: int):
+    """Reason for eq. 29-31 from the term-by-term comparison (terms, dimensions, ratio)."""
+
+    def f(c) -> str:
+        from qcar_sym.formula.dimensions import format_dimension
+
+        from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact, rational_dimension
+
+        terms = compare(name)
+        pap = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "paper" and not t["in_other"]]
+        ex = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "exact" and not t["in_other"]]
+        text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
+        if EQUATION[name] != eq:
+            raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
+        ratio = printed_over_exact(name)
+        if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
+            text += f" (printed / exact = {ratio})"
+        if name == "tyre_load_ratio":
+            dim = rational_dimension(exact_bracket(name))
+            var = format_dimension(tuple(a + b for a, b in zip(dim, Q_DIMENSION, strict=True)))
+            text += f"; pi R V [...] has the dimension {var}, an acceleration squared: the ratio needs 1/g^2"
+        return text + "."
+
+    return f
+
+
+#: Factors on R (variance factors) of the natural readings of "R = 6.5e-6 m^3" and the PSD.
+_R_READINGS = {
+    "as printed": 1.0,
+    "R read as Gq(n0) [m^3]": 2 * math.pi * _N0**2,
+    "one- vs two-sided PSD (x 2)": 2.0,
+    "one- vs two-sided PSD (/ 2)": 0.5,
+    "2 pi (Hz vs rad/s)": 2 * math.pi,
+    "1 / (2 pi)": 1 / (2 * math.pi),
+    "1 / pi (R V instead of pi R V)": 1 / math.pi,
+    "Gq(n0) and / 2": math.pi * _N0**2,
+    "Gq(n0) and x 2": 4 * math.pi * _N0**2,
+}
+
+
+def _bound_text(name: str, value: float) -> str:
+    """Where ``value`` sits in the eq. 33 box: distance to its nearest bound, % of the range."""
+    from qcar_sym.paper import optimise as O
+
+    lo, hi = O.BOUNDS[name]
+    d_lo, d_hi = (value - lo) / (hi - lo), (hi - value) / (hi - lo)
+    side, d = ("lower", d_lo) if d_lo <= d_hi else ("upper", d_hi)
+    if d <= 1e-6:
+        return f"at the {side} bound"
+    return f"{100 * d:.2g} % of the range from the {side} bound"
+
+
+def _printed_tyre_min() -> float:
+    """Minimum of eq. 31 as printed (sigma_Fd/G) over the eq. 33 box (SLSQP from the vertices)."""
+    import itertools
+
+    import numpy as np
+    from scipy.optimize import minimize
+
+    from qcar_sym.paper import optimise as O
+
+    p = O.Problem(objective="paper", constraints="paper")
+    lo, hi = p.lower, p.upper
+    fun = lambda z: float((p.evaluate(lo + z * (hi - lo))[1][0] + 1) * p.a)  # noqa: E731
+    best = min(fun(np.array(v, dtype=float)) for v in itertools.product((0, 1), repeat=5))
+    for start in (np.full(5, 0.5), np.zeros(5), np.ones(5)):
+        r = minimize(fun, start, method="L-BFGS-B", bounds=[(0, 1)] * 5)
+        best = min(best, float(r.fun))
+    return best
+
+
+def _exact_travel_max(q: float) -> float:
+    """Largest exact RMS working space over the eq. 33 box (at its vertices: monotone in each variable)."""
+    import itertools
+
+    import numpy as np
+
+    from qcar_sym.paper import optimise as O
+
+    p = O.Problem(q=q)
+    verts = np.array(list(itertools.product(*[O.BOUNDS[n] for n in p.bounds])))
+    order = [list(p.bounds).index(n) for n in ("m1", "m2", "cs", "k1", "k2")]
+    return float(max(p.rms(v[order])["suspension_travel"] for v in verts))
+
+
+def _peaks(car) -> tuple[float, float]:
+    import numpy as np
+
+    from qcar_sym.analysis import linear
+
+    w = np.linspace(0.5, 150, 30000)
+    num, den = linear.transfer_function(car, "zk/zr")
+    h = np.abs(np.polyval(num, 1j * w) / np.polyval(den, 1j * w))
+    return float(h.max()), float((w**2 * h).max())
