@@ -245,3 +245,180 @@ def test_bad_flags_are_one_line_errors(capsys, flags, message):
     err = capsys.readouterr().err
     assert code == 2
     assert message in err and err.count("\n") == 1, err
+
+
+# ------------------------------------------------ hardening (issue 21: D1, D2, S5, T4, H1, C1, U7)
+
+
+def _leftovers(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.endswith(".partial"))
+
+
+def test_d1_a_sweep_that_fails_late_leaves_an_existing_out_as_it_was(tmp_path, monkeypatch):
+    out_csv = tmp_path / "s.csv"
+    out_csv.write_text("earlier results\n")
+    real = SW.run_chunk
+    calls = []
+
+    def fails_on_the_second_chunk(spec, items):
+        calls.append(1)
+        if len(calls) == 2:
+            raise SW.InputError("found late: the cluster went away")
+        return real(spec, items)
+
+    monkeypatch.setattr(SW, "run_chunk", fails_on_the_second_chunk)
+    with pytest.raises(SW.InputError, match="found late"):
+        sweep("quarter", {"cs": (1000.0, 2000.0)}, 3, "grid", road="iso8608:C", duration=1.0,
+              workers=1, chunk=1, out=out_csv)  # fmt: skip
+    assert out_csv.read_text() == "earlier results\n" and _leftovers(tmp_path) == []
+
+
+def test_d2_a_write_error_leaves_no_half_row_and_the_old_out(tmp_path, monkeypatch):
+    out_csv = tmp_path / "s.csv"
+    out_csv.write_text("earlier results\n")
+    real_write = os.write
+    writes = []
+
+    def disk_full_on_the_second_chunk(fd, data):
+        writes.append(len(data))
+        if len(writes) == 3:  # header, chunk 1, then chunk 2: half of it, then ENOSPC
+            real_write(fd, bytes(data[: len(data) // 2]))
+            raise OSError(28, "No space left on device")
+        return real_write(fd, data)
+
+    monkeypatch.setattr(SW.os, "write", disk_full_on_the_second_chunk)
+    with pytest.raises(OSError, match="No space left") as info:
+        sweep("quarter", {"cs": (1000.0, 2000.0)}, 3, "grid", road="iso8608:C", duration=1.0,
+              workers=1, chunk=1, out=out_csv)  # fmt: skip
+    assert info.value.filename == str(out_csv)  # the error names the file the user typed
+    assert out_csv.read_text() == "earlier results\n" and _leftovers(tmp_path) == []
+
+
+def test_d1_cli_exit_2_and_out_untouched(capsys, tmp_path, monkeypatch):
+    out_csv = tmp_path / "s.csv"
+    out_csv.write_text("earlier results\n")
+    monkeypatch.setattr(SW, "_connect", lambda address, timeout: (_ for _ in ()).throw(SW.InputError("no")))
+    code, _, err = _run(capsys, "sweep", "--vary", "cs=1000:2000", "--designs", "2", "--controller", "passive",
+                        "--scheduler", "tcp://127.0.0.1:9", "--out", str(out_csv), *SHORT)  # fmt: skip
+    assert code == 2 and err.count("\n") == 1
+    assert out_csv.read_text() == "earlier results\n" and _leftovers(tmp_path) == []
+
+
+def test_a_finished_sweep_gives_out_the_usual_file_mode(tmp_path):
+    out_csv = tmp_path / "s.csv"
+    sweep(
+        "quarter", {"cs": (1000.0, 2000.0)}, 2, "grid", road="iso8608:C", duration=1.0, workers=1, out=out_csv
+    )
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out_csv.stat().st_mode & 0o777 == 0o666 & ~umask and _leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize(
+    ("road", "flags"),
+    [
+        ("bump", {"duration": 0.4}),  # the bump starts at 0.5 s
+        ("step", {"duration": 0.4}),
+    ],
+)
+def test_s5_every_row_of_a_flat_road_is_refused(road, flags):
+    with pytest.raises(SW.InputError, match="the road is flat"):
+        sweep("quarter", {"cs": (1000.0, 2000.0)}, 2, "grid", road=road, workers=1, **flags)
+
+
+def test_s5_cli_flat_road_is_exit_2(capsys):
+    code, _, err = _run(capsys, "sweep", "--vary", "cs=1000:2000", "--designs", "2", "--road", "bump",
+                        "--controller", "passive", "--duration", "0.4", "--workers", "1")  # fmt: skip
+    assert code == 2 and "flat" in err and "--duration" in err and err.count("\n") == 1
+
+
+def test_s5_a_non_finite_metric_is_refused(monkeypatch):
+    real = SW.Vehicle.as_dict
+
+    class Broken:
+        def __init__(self, b):
+            self.b = b
+
+        def __getattr__(self, name):
+            return getattr(self.b, name)
+
+        def summary(self, i):
+            return {**self.b.summary(i), "body_acc_rms_m_s2": float("nan")}
+
+    import qcar_sym.simulation.batch_simulate as BS
+
+    real_batch = BS.simulate_batch_roads
+    monkeypatch.setattr(BS, "simulate_batch_roads", lambda *a, **k: Broken(real_batch(*a, **k)))
+    with pytest.raises(SW.InputError, match="body_acc_rms_m_s2 = nan is not finite"):
+        sweep("quarter", {"cs": (1000.0, 2000.0)}, 2, "grid", road="iso8608:C", duration=1.0, workers=1)
+    assert real is SW.Vehicle.as_dict
+
+
+def _server(reply: bytes | None):
+    """A TCP server on a free loopback port: it accepts and then sends ``reply`` (or nothing)."""
+    import socket
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen()
+    held = []
+
+    def serve():
+        while True:
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                return
+            held.append(conn)
+            if reply is not None:
+                conn.sendall(reply)
+
+    threading.Thread(target=serve, daemon=True).start()
+    return srv, held
+
+
+@pytest.mark.parametrize(
+    "reply", [None, b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 4], ids=["silent", "http"]
+)
+def test_t4_h1_a_peer_that_is_no_dask_scheduler_is_one_line(reply):
+    pytest.importorskip("distributed")
+    srv, held = _server(reply)
+    try:
+        with pytest.raises(SW.InputError) as info:
+            SW._connect(f"tcp://127.0.0.1:{srv.getsockname()[1]}", 1.0)
+    finally:
+        srv.close()
+        for c in held:
+            c.close()
+    msg = str(info.value)
+    assert msg.startswith("--scheduler 'tcp://127.0.0.1:") and "\n" not in msg and len(msg) < 400
+    # silent: the time limit; HTTP: distributed misreads a frame length (or the limit, on a slow machine)
+    assert "no dask scheduler answered within 1 s" in msg or "does not speak the dask protocol" in msg
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "1e9", "x"])
+def test_scheduler_timeout_range(capsys, value):
+    try:
+        code = main(["sweep", "--vary", "cs=1:2", "--designs", "2", "--road", "bump", "--controller", "passive",
+                     "--scheduler-timeout", value])  # fmt: skip
+    except SystemExit as exc:  # argparse's errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and "--scheduler-timeout" in err and err.count("\n") == 1, err
+
+
+def test_c1_tracks_and_sampling_any_case(capsys):
+    code, out, _ = _run(capsys, "sweep", "--vary", "cs=1000:2000", "--designs", "2", "--controller", "passive",
+                        "--tracks", "CORRELATED", "--sampling", "GRID", "--workers", "1", "--json", *SHORT)  # fmt: skip
+    assert code == 0 and len(json.loads(out)["rows"]) == 2
+
+
+def test_u7_ctrl_c_is_one_line(capsys, monkeypatch):
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(SW, "sweep", interrupted)
+    code, _, err = _run(capsys, "sweep", "--vary", "cs=1000:2000", "--designs", "2", "--controller", "passive",
+                        *SHORT)  # fmt: skip
+    assert code == 130 and err == "qcar_sym: interrupted\n"

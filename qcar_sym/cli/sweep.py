@@ -94,13 +94,17 @@ def run(args) -> int:
             args.fs,
             args.tracks,
             scheduler=args.scheduler,
+            scheduler_timeout=args.scheduler_timeout,
             workers=args.workers,
             chunk=args.chunk,
             out=args.out,
             on_chunk=progress,
         )
     except KeyboardInterrupt:
-        sys.stderr.write("\nqcar_sym: interrupted: the finished chunks are in --out\n" if args.out else "\n")
+        # one line (after the progress bar's line, if one was drawn)
+        lead = "\n" if progress is not None else ""
+        tail = ": the finished chunks are in --out" if args.out else ""
+        sys.stderr.write(f"{lead}qcar_sym: interrupted{tail}\n")
         return 130
     rows = table.rows()
     check_finite([r["metrics"] for r in rows], "metrics")
@@ -154,7 +158,13 @@ def register(sub) -> None:
         metavar="N",
         help=f"lhs: N designs; grid: N points per varied parameter (1..{MAX_DESIGNS})",
     )
-    p.add_argument("--sampling", choices=("lhs", "grid"), default="lhs", help="lhs | grid (default lhs)")
+    p.add_argument(
+        "--sampling",
+        type=str.lower,
+        choices=("lhs", "grid"),
+        default="lhs",
+        help="lhs | grid, any case (default lhs)",
+    )
     p.add_argument(
         "--sampling-seed",
         type=int_in_range(0, MAX_SEED, "--sampling-seed"),
@@ -199,12 +209,20 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--tracks",
+        type=str.lower,
         choices=("independent", "correlated"),
         default="independent",
-        help="full car: left/right roads independent or one profile (default independent)",
+        help="full car: left/right roads independent or one profile, any case (default independent)",
     )
     p.add_argument(
         "--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://10.0.0.5:8786"
+    )
+    p.add_argument(
+        "--scheduler-timeout",
+        type=_timeout,
+        default=10.0,
+        metavar="S",
+        help="total time [s] to connect to --scheduler and finish its handshake, 0 < S <= 3600 (default 10)",
     )
     p.add_argument(
         "--workers",
@@ -218,7 +236,11 @@ def register(sub) -> None:
         default=64,
         help="simulations per task (one batch), 1..100000 (default 64)",
     )
-    p.add_argument("--out", metavar="FILE.csv", help="write the rows to a CSV file, appended chunk by chunk")
+    p.add_argument(
+        "--out",
+        metavar="FILE.csv",
+        help="write the rows to a CSV file (chunk by chunk to a temporary file beside it, renamed at the end)",
+    )
     p.add_argument(
         "--json",
         action="store_true",
@@ -228,6 +250,21 @@ def register(sub) -> None:
         "--progress", action="store_true", help="progress bar on stderr even when it is not a terminal"
     )
     p.set_defaults(func=run)
+
+
+def _timeout(text):
+    import argparse
+    import math
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--scheduler-timeout: invalid number {text!r}") from None
+    if not (math.isfinite(v) and 0 < v <= 3600):
+        raise argparse.ArgumentTypeError(
+            f"--scheduler-timeout = {text} is out of range: must be > 0 and <= 3600 s"
+        )
+    return v
 
 
 def _model_name(text):

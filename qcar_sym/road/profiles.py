@@ -20,7 +20,18 @@ import numpy as np
 
 from qcar_sym.errors import InputError
 
-__all__ = ["BUMP", "DEFAULT_SPEED", "ROADS", "SINE", "STEP", "bump", "road_profile", "sine_sweep", "step"]
+__all__ = [
+    "BUMP",
+    "DEFAULT_SPEED",
+    "FLAT_ROAD",
+    "ROADS",
+    "SINE",
+    "STEP",
+    "bump",
+    "road_profile",
+    "sine_sweep",
+    "step",
+]
 
 BUMP = {"height": 0.05, "length": 2.0, "start": 0.5}
 STEP = {"height": 0.05, "start": 0.5}
@@ -28,6 +39,9 @@ SINE = {"amplitude": 0.01, "f_start": 0.5, "f_end": 20.0}
 #: Default speed of each road kind [m/s] (bump 36 km/h; random road 72 km/h).
 DEFAULT_SPEED = {"bump": 10.0, "step": 10.0, "sine": 10.0, "iso8608": 20.0}
 ROADS = ("bump", "step", "sine", "iso8608:A..H")
+#: A road whose largest elevation in the simulated window is at most this [m] counts as
+#: flat: nothing excites the car, so every metric would be 0 (an input error, not a result).
+FLAT_ROAD = 1e-12
 
 
 def _times(duration, fs):

@@ -32,6 +32,7 @@ import os
 from collections.abc import Callable, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -44,6 +45,8 @@ __all__ = ["SAMPLINGS", "SweepSpec", "SweepTable", "design_points", "run_chunk",
 SAMPLINGS = ("lhs", "grid")
 #: Simulations per task (one batch through the closed loop).
 DEFAULT_CHUNK = 64
+#: Default total time [s] to connect to a dask scheduler and finish its handshake.
+SCHEDULER_TIMEOUT = 10.0
 
 
 def design_points(
@@ -158,9 +161,25 @@ def run_chunk(spec: SweepSpec, items) -> list[dict]:
         spec.tracks,
         spec.engine,
     )
+    from qcar_sym.road.profiles import FLAT_ROAD
+
     rows = []
     for i, (d, s, _) in enumerate(items):
+        peak = float(np.max(np.abs(b.r[i]))) if b.r[i].size else 0.0
+        if not peak > FLAT_ROAD:  # NaN too
+            raise InputError(
+                f"--road {spec.road}: the road is flat (zr = 0) in the simulated window of design {d}, "
+                f"seed {s} (max |zr| = {peak:.3g} m <= {FLAT_ROAD:g} m): simulate longer (--duration) "
+                f"or slower (--speed)"
+            )
         metrics = b.summary(i) if m.name == "quarter" else b.metrics(i)
+        bad = [k for k, v in metrics.items() if not isinstance(v, str) and not math.isfinite(float(v))]
+        if bad:
+            raise InputError(
+                f"design {d} ({', '.join(f'{k} = {v:g}' for k, v in cars[i].as_dict().items())}), seed {s}: "
+                f"{bad[0]} = {metrics[bad[0]]} is not finite: the design is outside what the closed loop "
+                f"resolves in floating point (narrow --vary)"
+            )
         rows.append({"design": int(d), "seed": int(s), "parameters": cars[i].as_dict(), "metrics": metrics})
     return rows
 
@@ -255,21 +274,58 @@ def csv_lines(rows, parameter_names, metric_names) -> str:
     return "".join(out)
 
 
-def _append(path, text: str) -> None:
-    """Append whole lines with one write(2) (a concurrent reader sees whole chunks)."""
-    from qcar_sym.io import WriteError
+class _Staging:
+    """The rows of ``out`` as they come: a temporary file beside it, chunk by chunk, moved
+    onto ``out`` only when the sweep ends (or is interrupted: the finished chunks).
 
-    data = text.encode("utf-8")
-    try:
-        fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+    A sweep that fails leaves an existing ``out`` as it was and no temporary file; a write
+    error (a full disk) fails the sweep, so no half-written row ever reaches ``out``.
+    """
+
+    def __init__(self, out, header: str):
+        import tempfile
+
+        from qcar_sym.io import WriteError
+
+        self.out = Path(out)
         try:
-            view = memoryview(data)
-            while view:
-                view = view[os.write(fd, view) :]
-        finally:
-            os.close(fd)
-    except OSError as exc:
-        raise WriteError(exc.errno, exc.strerror, str(path)) from exc
+            fd, tmp = tempfile.mkstemp(dir=self.out.parent, prefix=f".{self.out.name}.", suffix=".partial")
+        except OSError as exc:
+            raise WriteError(exc.errno, exc.strerror, str(out)) from exc
+        os.close(fd)
+        self.path = Path(tmp)
+        self.append(header)
+
+    def append(self, text: str) -> None:
+        """Whole lines, one ``write(2)`` loop per chunk."""
+        from qcar_sym.io import WriteError
+
+        data = memoryview(text.encode("utf-8"))
+        try:
+            fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
+            try:
+                while data:
+                    data = data[os.write(fd, data) :]
+            finally:
+                os.close(fd)
+        except OSError as exc:
+            self.discard()
+            raise WriteError(exc.errno, exc.strerror, str(self.out)) from exc
+
+    def commit(self) -> None:
+        from qcar_sym.io import WriteError
+
+        try:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(self.path, 0o666 & ~umask)  # mkstemp creates 0600: the usual mode
+            os.replace(self.path, self.out)
+        except OSError as exc:
+            self.discard()
+            raise WriteError(exc.errno, exc.strerror, str(self.out)) from exc
+
+    def discard(self) -> None:
+        self.path.unlink(missing_ok=True)
 
 
 #: Thread counts of the BLAS libraries in worker processes (unless the user set them):
@@ -317,6 +373,7 @@ def sweep(
     fs: float = 1000.0,
     tracks: str = "independent",
     scheduler: str | None = None,
+    scheduler_timeout: float = SCHEDULER_TIMEOUT,
     workers: int | None = None,
     chunk: int = DEFAULT_CHUNK,
     engine: str = "auto",
@@ -325,10 +382,13 @@ def sweep(
 ) -> SweepTable:
     """Run a sweep and return its :class:`SweepTable` (see the module docstring).
 
-    ``out``: a CSV file written as the chunks finish (header first, then each chunk's
-    whole rows in one append, in chunk order); ``on_chunk(done, total)`` is called after
-    each chunk with the number of simulations done.  On ``KeyboardInterrupt`` the chunks
-    already finished are in ``out`` and the interrupt propagates.
+    ``out``: a CSV file; the rows go, as the chunks finish (header first, then each chunk's
+    whole rows in one append, in chunk order), to a temporary file beside it that
+    replaces ``out`` when the sweep ends, so a sweep that fails (bad input found late, a
+    full disk, a lost cluster) leaves an existing ``out`` as it was.  ``on_chunk(done,
+    total)`` is called after each chunk with the number of simulations done.  On
+    ``KeyboardInterrupt`` the chunks already finished are in ``out`` and the interrupt
+    propagates.
 
     Examples
     --------
@@ -366,10 +426,7 @@ def sweep(
     tasks = chunks_of(cars, seeds, int(chunk))
     total = sum(len(c) for c in tasks)
     pnames, mnames = m.parameter_names, metric_names(m)
-    if out is not None:
-        from qcar_sym.io import write_text_atomic
-
-        write_text_atomic(out, csv_header(pnames, mnames))
+    staging = _Staging(out, csv_header(pnames, mnames)) if out is not None else None
     results: dict[int, list[dict]] = {}
     written = 0
     done = 0
@@ -378,23 +435,24 @@ def sweep(
         nonlocal written, done
         results[i] = rows
         done += len(rows)
-        while out is not None and written in results:  # keep chunk order in the file
-            _append(out, csv_lines(results[written], pnames, mnames))
+        while staging is not None and written in results:  # keep chunk order in the file
+            staging.append(csv_lines(results[written], pnames, mnames))
             written += 1
         if on_chunk is not None:
             on_chunk(done, total)
 
     def flush_finished():  # after an interrupt: the finished chunks, in order
         nonlocal written
-        if out is None:
+        if staging is None:
             return
         for i in sorted(k for k in results if k >= written):
-            _append(out, csv_lines(results[i], pnames, mnames))
+            staging.append(csv_lines(results[i], pnames, mnames))
         written = len(tasks)
+        staging.commit()
 
     try:
         if scheduler is not None:
-            _run_dask(scheduler, spec, tasks, finished)
+            _run_dask(scheduler, spec, tasks, finished, scheduler_timeout)
         elif (workers or os.cpu_count() or 1) == 1 or len(tasks) == 1:
             for i, items in enumerate(tasks):
                 finished(i, run_chunk(spec, items))
@@ -403,6 +461,12 @@ def sweep(
     except KeyboardInterrupt:
         flush_finished()
         raise
+    except BaseException:
+        if staging is not None:
+            staging.discard()  # an existing out stays as it was
+        raise
+    if staging is not None:
+        staging.commit()
     rows = [r for i in sorted(results) for r in results[i]]
     return SweepTable.from_rows(m, rows)
 
@@ -424,16 +488,49 @@ def _run_processes(workers, spec, tasks, finished) -> None:
         ex.shutdown(wait=True, cancel_futures=True)
 
 
-def _run_dask(address, spec, tasks, finished) -> None:
+def _connect(address: str, timeout: float):
+    """A :class:`distributed.Client` of ``address``, or one-line :class:`InputError` when no
+    dask scheduler answers within ``timeout`` seconds in all (the TCP connect and the
+    handshake: a peer that accepts and never answers), or the peer is not one (a server
+    that answers with other bytes: distributed then misreads a frame length)."""
+    import threading
+
+    from distributed import Client
+
+    box: dict = {}
+
+    def connect():
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except BaseException as exc:  # noqa: BLE001 (reported below as one line)
+            box["error"] = exc
+
+    worker = threading.Thread(target=connect, name="qcar_sym-dask-connect", daemon=True)
+    worker.start()
+    worker.join(timeout)
+    if worker.is_alive():
+        raise InputError(
+            f"--scheduler {address!r}: no dask scheduler answered within {timeout:g} s "
+            f"(--scheduler-timeout): is it a dask scheduler, and is it running?"
+        )
+    if "error" in box:
+        exc = box["error"]
+        why = " ".join(str(exc).split())[:200] or type(exc).__name__
+        if isinstance(exc, (OSError, TimeoutError)):
+            raise InputError(f"--scheduler {address!r}: cannot connect ({why})") from None
+        raise InputError(
+            f"--scheduler {address!r}: the peer does not speak the dask protocol ({type(exc).__name__}: {why})"
+        ) from None
+    return box["client"]
+
+
+def _run_dask(address, spec, tasks, finished, timeout: float = SCHEDULER_TIMEOUT) -> None:
     try:
-        from distributed import Client, as_completed
+        from distributed import as_completed
     except ImportError:
         raise InputError("--scheduler needs dask.distributed (pip install distributed)") from None
     address = str(address)
-    try:
-        client = Client(address, timeout=10)
-    except (OSError, TimeoutError) as exc:
-        raise InputError(f"--scheduler {address!r}: cannot connect ({exc})") from None
+    client = _connect(address, float(timeout))
     try:
         futures = [client.submit(run_chunk, spec, items, pure=False) for items in tasks]
         index = {f.key: i for i, f in enumerate(futures)}
