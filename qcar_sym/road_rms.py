@@ -177,72 +177,128 @@ def rms_batch(
     model's defaults); ``q`` and ``speed`` are scalars.  One batched eigendecomposition
     of A replaces the per-design Lyapunov, Sylvester and expm solves of :func:`rms`;
     the delays vary per design (they depend on a, b).
+
+    Notes
+    -----
+    With ``A = V diag(lam) V^-1``, ``G_i = (Cx V) * (V^-1 b_i)`` (the residues of output
+    o at pole k for input i) and ``D_kl = 1 / (lam_k + lam_l)`` (symmetric),
+    ``Cx e^(A d) S_ij Cx^T = -sum_k G_i e^(lam d) (G_j D)``: one small matrix product per
+    input, the pairs and delays are element-wise.  Designs go in blocks of
+    :data:`_BLOCK` (the temporaries stay in cache).
     """
     m = get_model(model)
     vals = np.broadcast_arrays(*check_model_arrays(m, params))
     vals = [np.atleast_1d(v).ravel() for v in vals]
     q = _check_q(q)
     names = m.rms_outputs if outputs is None else tuple(outputs)
-    Mm, Cm, Km, Fm, Gk, Gc = KM.matrices(m)(*vals)
-    R = KM.output_rows(m, names)(*vals, g)
+    mats = KM.matrices(m)
+    rows = KM.output_rows(m, names)
+    values = dict(zip(m.parameter_names, vals, strict=True))
+    groups = contact_groups(m, {k: float(v[0]) for k, v in values.items()}, float(speed), tracks)
+    N = vals[0].shape[0]
+    out = np.empty((N, len(names)))
+    for s in range(0, N, _BLOCK):
+        part = [v[s : s + _BLOCK] for v in vals]
+        out[s : s + _BLOCK] = _variance_block(m, mats, rows, part, groups, float(speed), g)
+    out *= q
+    infinite = np.isinf(out)
+    np.clip(out, 0.0, None, out=out)
+    np.sqrt(out, out=out)
+    out[infinite] = np.inf
+    return out
+
+
+#: Designs per block of :func:`rms_batch` (its temporaries stay in cache).
+_BLOCK = 1024
+
+
+def _mass_inverse_times(Mm: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``M^-1 X``; a diagonal M (every model's lumped masses) by one product per row."""
+    n = Mm.shape[-1]
+    d = Mm.reshape(Mm.shape[0], n * n)[:, :: n + 1]
+    if np.count_nonzero(Mm) == np.count_nonzero(d):
+        # the same numbers as inv(M) @ X: each row of X times the one non-zero 1 / m_i
+        return X * (1.0 / d)[:, :, None]
+    return np.linalg.inv(Mm) @ X
+
+
+def _variance_block(m, mats, rows, vals, groups, speed, g) -> np.ndarray:
+    """Variance / q of one block of designs (inf where infinite)."""
+    Mm, Cm, Km, Fm, Gk, Gc = mats(*vals)
+    R = rows(*vals, g)
     N, n = Mm.shape[0], Mm.shape[1]
-    Minv = np.linalg.inv(Mm)
-    MK, MC = Minv @ Km, Minv @ Cm
-    A = np.zeros((N, 2 * n, 2 * n))
+    MX = _mass_inverse_times(Mm, np.concatenate([Km, Cm, Gc], axis=2))  # M^-1 [K C Gc]
+    # A in Fortran order (the layout LAPACK reads: no transposing copy in eig)
+    A = np.empty((N, 2 * n, 2 * n)).transpose(0, 2, 1)
+    A[:, :n, :n] = 0.0
     A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -MK
-    A[:, n:, n:] = -MC
+    np.negative(MX[:, :, : 2 * n], out=A[:, n:, :])
     Q = np.linalg.solve(Km, Gk)
-    Bw = np.concatenate([-Q, Minv @ Gc], axis=1)
-    Ca = R["Ca"]
-    Cx = np.concatenate([R["Cq"] - Ca @ MK, R["Cv"] - Ca @ MC], axis=2)
-    Dw = R["Drd"] + Ca @ Minv @ Gc
+    CaX = np.ascontiguousarray(R["Ca"]) @ MX  # Ca M^-1 [K C Gc]
+    Cx = np.concatenate([R["Cq"], R["Cv"]], axis=2) - CaX[:, :, : 2 * n]
+    Dw = R["Drd"] + CaX[:, :, 2 * n :]
     Er = R["Cq"] @ Q + R["Dr"]
     lam, V = np.linalg.eig(A)
     if np.any(lam.real >= 0):
         raise InputError("a design is not asymptotically stable (zero damping?): an RMS needs damping > 0")
-    Bt = np.linalg.solve(V, Bw.astype(complex))  # (N, 2n, m_r)
-    ct = Cx @ V  # (N, no, 2n)
-    den = lam[:, :, None] + lam[:, None, :]
+    Bw = np.empty((N, 2 * n, Gk.shape[2]), dtype=complex)
+    Bw[:, :n] = -Q
+    Bw[:, n:] = MX[:, :, 2 * n :]
+    Bt = np.linalg.solve(V, Bw)  # V^-1 Bw: (N, 2n, m_r)
+    ct = _real_times(Cx, V)  # Cx V: (N, no, 2n)
+    D = lam[:, :, None] + lam[:, None, :]
+    np.reciprocal(D, out=D)
     values = dict(zip(m.parameter_names, vals, strict=True))
     xs = np.stack([sum(f * values[p] for p, f in r.position) + 0 * vals[0] for r in m.roads], axis=1)
     front = xs.max(axis=1, keepdims=True)
-    tau_all = (front - xs) / float(speed)
-    groups = contact_groups(m, {k: float(v[0]) for k, v in values.items()}, float(speed), tracks)
-    var = np.zeros((N, len(names)))
+    tau_all = (front - xs) / speed
+    var = np.zeros((N, ct.shape[1]))
     infinite = np.any(Dw != 0, axis=2)
+    G = {}  # contact -> residues (N, no, 2n)
+    H = {}  # contact -> G @ D
     for idx, _ in groups:
+        for i in idx:
+            G[i] = ct * Bt[:, None, :, i]
+            H[i] = G[i] @ D
         tau = tau_all[:, idx]
         for a, i in enumerate(idx):
-            for b, j in enumerate(idx):
-                if b < a:
-                    continue
+            var -= _re_sum(G[i], H[i])
+            for b in range(a + 1, len(idx)):
+                j = idx[b]
                 d = tau[:, b] - tau[:, a]  # may be negative for some designs: use the transpose
-                X = -Bt[:, :, i, None] * Bt[:, None, :, j] / den
-                Xt = -Bt[:, :, j, None] * Bt[:, None, :, i] / den
-                e_pos = np.exp(lam * np.abs(d)[:, None])
-                left = np.where((d >= 0)[:, None, None], X, Xt)
-                t = np.einsum("nok,nk,nkl,nol->no", ct, e_pos, left, ct).real
-                var += t if i == j else 2 * t
+                e = np.exp(lam * np.abs(d)[:, None])
+                fwd = (d >= 0)[:, None, None]
+                t = np.where(fwd, G[i], G[j])
+                t *= e[:, None, :]
+                var -= 2 * _re_sum(t, np.where(fwd, H[j], H[i]))
         er = Er[:, :, idx]
         total = er.sum(axis=2)
         scale = np.abs(er).sum(axis=2)
         infinite |= (np.abs(total) > 1e-9 * scale) & (np.abs(total) > 1e-12)
-        if np.any(np.abs(er) > 0):
+        if np.any(er != 0):
             for b in range(len(idx)):
-                cov = np.zeros((N, len(names)))
+                cov = np.zeros((N, var.shape[1]))
                 for a, i in enumerate(idx):
                     d = tau[:, b] - tau[:, a]
                     pos = d > 0
                     if not np.any(pos):
                         continue
                     f = np.where(pos[:, None], (np.exp(lam * np.where(pos, d, 0)[:, None]) - 1) / lam, 0)
-                    cov += np.einsum("nok,nk,nk->no", ct, f, Bt[:, :, i]).real
+                    cov += _re_sum(G[i], f[:, None, :])
                 var += -2 * er[:, :, b] * cov
                 var += er[:, :, b] * np.einsum("noj,nj->no", er, np.minimum(tau[:, [b]], tau))
-    out = np.sqrt(np.clip(q * var, 0.0, None))
-    out[infinite] = np.inf
-    return out
+    var[infinite] = np.inf
+    return var
+
+
+def _real_times(X: np.ndarray, Z: np.ndarray) -> np.ndarray:
+    """``X @ Z`` for real X and complex Z: one real product on Z's (re, im) pairs."""
+    return (X @ Z.view(float)).view(complex)
+
+
+def _re_sum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``Re sum_k x y`` over the last axis, without the imaginary half of the products."""
+    return np.einsum("...k,...k->...", x.real, y.real) - np.einsum("...k,...k->...", x.imag, y.imag)
 
 
 def rms_by_quadrature(
