@@ -268,21 +268,29 @@ class LinearModel:
             out[k] = (num if num.size else np.zeros(1)), den
         return out
 
-    def _numeric_tf(self, key: str) -> tuple[np.ndarray, np.ndarray]:
-        from scipy.signal import ss2tf
+    @cached_property
+    def _tf_common(self) -> tuple[float, np.ndarray]:
+        """``(det M, poly(A))``: the scale and ss2tf's denominator, the same for every key."""
+        return float(np.linalg.det(self.matrices[0])), np.poly(self.state_space[0])
 
+    @cached_property
+    def _single_outputs(self) -> dict[str, OutputMatrices]:
+        return {}
+
+    def _numeric_tf(self, key: str) -> tuple[np.ndarray, np.ndarray]:
         out, inp = _split_key(self.model, key)
         A, Bu, Bw, _ = self.state_space
-        om = self.outputs((out,))
+        if out not in self._single_outputs:
+            self._single_outputs[out] = self.outputs((out,))
+        om = self._single_outputs[out]
         nu = len(self.model.actuators)
         j = self.model.input_names.index(inp)
-        lead = float(np.linalg.det(self.matrices[0]))  # det Z(s) has leading coefficient det M
+        lead, den = self._tf_common  # det Z(s) has leading coefficient det M
         if j < nu:
-            num, den = ss2tf(A, Bu[:, [j]], om.Cx, om.Du[:, [j]])
-            num = num[0]
+            num = _ss2tf_num(A, Bu[:, [j]], om.Cx, om.Du[:, [j]], den)[0]
         else:
             k = j - nu
-            nw, den = ss2tf(A, Bw[:, [k]], om.Cx, om.Dw[:, [k]])
+            nw = _ss2tf_num(A, Bw[:, [k]], om.Cx, om.Dw[:, [k]], den)
             num = np.polyadd(np.append(nw[0], 0.0), om.Er[0, k] * den)
         num = np.asarray(num, dtype=float) * lead
         den = np.asarray(den, dtype=float) * lead
@@ -302,6 +310,19 @@ class LinearModel:
     def hurwitz_stable(self) -> bool:
         """Routh-Hurwitz test on the numeric characteristic polynomial (all leading minors > 0)."""
         return bool(all(m > 0 for m in hurwitz_minors(self.characteristic_polynomial())))
+
+
+def _ss2tf_num(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """Numerators of ``scipy.signal.ss2tf`` of one input (B, D one column; ``den = poly(A)``),
+    the same operations and numbers.
+
+    Here so that the numeric transfer functions (the full car's ``analyse``) do not import
+    ``scipy.signal`` (about half a second of start-up: its stats and docstring machinery).
+    """
+    num = np.empty((C.shape[0], A.shape[0] + 1))
+    for k in range(C.shape[0]):
+        num[k] = np.poly(A - np.dot(B, np.atleast_2d(C[k, :]))) + (D[k] - 1) * den
+    return num
 
 
 def hurwitz_minors(c) -> list[float]:
