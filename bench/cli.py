@@ -5,8 +5,10 @@ once cold (deriving and storing every kernel and expression it needs), then the 
 ``python -c "import numpy, scipy.linalg, sympy"`` and the warm commands run interleaved,
 best of ``--repeat`` wall times each.  Agreement: every warm run prints exactly what
 the cold run printed (the cache must not change a digit).  Last lines:
-``analyse_warm_vs_import_floor: <x>x`` and ``reproduce_warm_vs_import_floor: <x>x``
-(ratios of wall times; the goals are <= 2.5x and <= 5x).
+``analyse_warm_vs_import_floor: <x>x``, ``reproduce_warm_vs_import_floor: <x>x`` and
+``analyse_full_warm_vs_import_floor: <x>x`` (``analyse --model full --json``: the
+numeric transfer functions of the 7-DOF car) (ratios of wall times; the goals are
+<= 2.5x, <= 5x and <= 1.0x).
 """
 
 import argparse
@@ -20,6 +22,7 @@ FLOOR = [sys.executable, "-c", "import numpy, scipy.linalg, sympy"]
 COMMANDS = {
     "analyse": [sys.executable, "-m", "qcar_sym", "analyse", "--json"],
     "reproduce": [sys.executable, "-m", "qcar_sym", "reproduce", "--json"],
+    "analyse_full": [sys.executable, "-m", "qcar_sym", "analyse", "--model", "full", "--json"],
 }
 
 
@@ -50,6 +53,7 @@ def main():
         print(f"{' '.join(COMMANDS[name][3:]):<28} {cold[name][0]:7.2f} {best[name]:7.2f}")
     print(f"analyse_warm_vs_import_floor: {best['analyse'] / best['floor']:.2f}x")
     print(f"reproduce_warm_vs_import_floor: {best['reproduce'] / best['floor']:.2f}x")
+    print(f"analyse_full_warm_vs_import_floor: {best['analyse_full'] / best['floor']:.2f}x")
 
 
 if __name__ == "__main__":
