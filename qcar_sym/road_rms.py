@@ -180,11 +180,11 @@ def rms_batch(
 
     Notes
     -----
-    With ``A = V diag(lam) V^-1``, ``G_i = (Cx V) * (V^-1 b_i)`` (the residues of output
-    o at pole k for input i) and ``D_kl = 1 / (lam_k + lam_l)`` (symmetric),
-    ``Cx e^(A d) S_ij Cx^T = -sum_k G_i e^(lam d) (G_j D)``: one small matrix product per
-    input, the pairs and delays are element-wise.  Designs go in blocks of
-    :data:`_BLOCK` (the temporaries stay in cache).
+    With ``A = V diag(lam) V^-1``, ``c = Cx V``, ``b_i = V^-1 Bw[:, i]`` and ``D_kl = 1 /
+    (lam_k + lam_l)``, the diagonal of ``Cx e^(A d) S_ij Cx^T`` is that of ``-Re c (D *
+    outer(e^(lam d) b_i, b_j)) c^T``: the pairs of a track add up into one matrix per
+    design, then one small product (no per-pair einsum, no inverse).  Designs
+    go in blocks of :data:`_BLOCK` (the temporaries stay in cache).
     """
     m = get_model(model)
     vals = np.broadcast_arrays(*check_model_arrays(m, params))
@@ -235,7 +235,11 @@ def _variance_block(m, mats, rows, vals, groups, speed, g) -> np.ndarray:
     np.negative(MX[:, :, : 2 * n], out=A[:, n:, :])
     Q = np.linalg.solve(Km, Gk)
     CaX = np.ascontiguousarray(R["Ca"]) @ MX  # Ca M^-1 [K C Gc]
-    Cx = np.concatenate([R["Cq"], R["Cv"]], axis=2) - CaX[:, :, : 2 * n]
+    no = CaX.shape[1]
+    Cx = np.empty((N, no, 2 * n))
+    Cx[:, :, :n] = R["Cq"]
+    Cx[:, :, n:] = R["Cv"]
+    Cx -= CaX[:, :, : 2 * n]
     Dw = R["Drd"] + CaX[:, :, 2 * n :]
     Er = R["Cq"] @ Q + R["Dr"]
     lam, V = np.linalg.eig(A)
@@ -252,40 +256,46 @@ def _variance_block(m, mats, rows, vals, groups, speed, g) -> np.ndarray:
     xs = np.stack([sum(f * values[p] for p, f in r.position) + 0 * vals[0] for r in m.roads], axis=1)
     front = xs.max(axis=1, keepdims=True)
     tau_all = (front - xs) / speed
-    var = np.zeros((N, ct.shape[1]))
+    var = np.zeros((N, no))
     infinite = np.any(Dw != 0, axis=2)
-    G = {}  # contact -> residues (N, no, 2n)
-    H = {}  # contact -> G @ D
     for idx, _ in groups:
-        for i in idx:
-            G[i] = ct * Bt[:, None, :, i]
-            H[i] = G[i] @ D
         tau = tau_all[:, idx]
-        for a, i in enumerate(idx):
-            var -= _re_sum(G[i], H[i])
+        bt = [Bt[:, :, i] for i in idx]  # (N, 2n) per contact
+        # P = D * sum over pairs (a <= b) of weight * (bt_a e^(lam d)) bt_b^T; var -= Re ct P ct^T
+        P = np.zeros_like(D)
+        E = {}  # (a, b) -> e^(lam |tau_b - tau_a|)
+        for a in range(len(idx)):
+            P += bt[a][:, :, None] * bt[a][:, None, :]
             for b in range(a + 1, len(idx)):
-                j = idx[b]
                 d = tau[:, b] - tau[:, a]  # may be negative for some designs: use the transpose
-                e = np.exp(lam * np.abs(d)[:, None])
-                fwd = (d >= 0)[:, None, None]
-                t = np.where(fwd, G[i], G[j])
-                t *= e[:, None, :]
-                var -= 2 * _re_sum(t, np.where(fwd, H[j], H[i]))
+                e = E[a, b] = np.exp(lam * np.abs(d)[:, None])
+                fwd = d >= 0
+                if fwd.all():
+                    u, v = bt[a], bt[b]
+                elif not fwd.any():
+                    u, v = bt[b], bt[a]
+                else:
+                    u, v = np.where(fwd[:, None], bt[a], bt[b]), np.where(fwd[:, None], bt[b], bt[a])
+                u = 2 * e * u
+                P += u[:, :, None] * v[:, None, :]
+        P *= D
+        var -= _re_sum(ct @ P, ct)
         er = Er[:, :, idx]
         total = er.sum(axis=2)
         scale = np.abs(er).sum(axis=2)
         infinite |= (np.abs(total) > 1e-9 * scale) & (np.abs(total) > 1e-12)
         if np.any(er != 0):
             for b in range(len(idx)):
-                cov = np.zeros((N, var.shape[1]))
-                for a, i in enumerate(idx):
-                    d = tau[:, b] - tau[:, a]
-                    pos = d > 0
-                    if not np.any(pos):
+                F = np.zeros_like(lam)  # Cov(x, r(t) - r(t - tau_b)) / q in the eigenbasis
+                for a in range(len(idx)):
+                    pos = tau[:, b] - tau[:, a] > 0
+                    if a == b or not np.any(pos):
                         continue
-                    f = np.where(pos[:, None], (np.exp(lam * np.where(pos, d, 0)[:, None]) - 1) / lam, 0)
-                    cov += _re_sum(G[i], f[:, None, :])
-                var += -2 * er[:, :, b] * cov
+                    f = (E[min(a, b), max(a, b)] - 1) / lam
+                    if not pos.all():
+                        f[~pos] = 0
+                    F += bt[a] * f
+                var -= 2 * er[:, :, b] * _re_sum(ct, F[:, None, :])
                 var += er[:, :, b] * np.einsum("noj,nj->no", er, np.minimum(tau[:, [b]], tau))
     var[infinite] = np.inf
     return var
