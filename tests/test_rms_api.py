@@ -8,7 +8,10 @@ import pytest
 from conftest import cars, random_designs
 from hypothesis import given, settings
 
-from qcar_sym import QuarterCar
+from qcar_sym import (
+    QuarterCar,
+    paper,  # noqa: F401 (registers the RMS variant "paper")
+)
 from qcar_sym.analysis import rms as R
 from qcar_sym.errors import InputError
 
