@@ -8,7 +8,13 @@ one-line error with exit code 2, so any other exception shows as the bug it is.
 
 from __future__ import annotations
 
-__all__ = ["InputError", "UnknownName"]
+__all__ = ["SMALLEST", "InputError", "UnknownName", "too_small_text"]
+
+#: Smallest magnitude of a non-zero parameter.  Below it (down to the subnormal 5e-324)
+#: the model's products of parameters leave the range floating point resolves (they
+#: round to 0 or lose their digits), so such a value is refused instead of giving a
+#: traceback or a silently wrong number.
+SMALLEST = 1e-300
 
 
 class InputError(ValueError):
@@ -21,3 +27,12 @@ class UnknownName(InputError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0]) if self.args else ""
+
+
+def too_small_text(name: str, value: float, unit: str, zero_allowed: bool) -> str:
+    """The message for a non-zero parameter ``value`` below :data:`SMALLEST` in magnitude."""
+    allowed = f"0 or >= {SMALLEST:g} {unit}" if zero_allowed else f">= {SMALLEST:g} {unit}"
+    return (
+        f"{name} = {value!r} is out of range: {name} must be {allowed}, finite "
+        "(floating point does not resolve smaller values)"
+    )

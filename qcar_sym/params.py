@@ -10,10 +10,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import SMALLEST, InputError, too_small_text
 from .symbols import PARAMETERS, info
 
-__all__ = ["MAX_FILE_BYTES", "QuarterCar", "check_arrays", "check_parameter", "range_text"]
+__all__ = [
+    "MAX_FILE_BYTES",
+    "SMALLEST",
+    "QuarterCar",
+    "check_arrays",
+    "check_parameter",
+    "range_text",
+    "too_small_text",
+]
 
 #: Largest parameter file read [bytes] (a JSON object of five numbers is far smaller).
 MAX_FILE_BYTES = 1_000_000
@@ -68,6 +76,8 @@ def _check_scalar(name: str, value) -> float:
     if not ok:
         why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
         raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
+    if x != 0 and abs(x) < SMALLEST:
+        raise InputError(too_small_text(name, x, info(name).unit, inclusive))
     return x
 
 
@@ -86,6 +96,9 @@ def check_arrays(**arrays) -> tuple[np.ndarray, ...]:
         if np.any(bad):
             first = float(a[bad].flat[0])
             raise InputError(f"{name} = {first!r} is out of range: {name} must be {_range_text(name)}")
+        tiny = (a < SMALLEST) & (a != 0) if inclusive else (a < SMALLEST)
+        if np.any(tiny):
+            raise InputError(too_small_text(name, float(a[tiny].flat[0]), info(name).unit, inclusive))
         out.append(a)
     extra = set(arrays) - set(PARAMETERS)
     if extra:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import SMALLEST, InputError, too_small_text
 from .models import get as get_model
 from .models.base import Model
 
@@ -150,5 +150,9 @@ def check_model_arrays(model, arrays: Mapping) -> tuple[np.ndarray, ...]:
         if np.any(bad):
             first = float(a[bad].flat[0])
             raise InputError(f"{p.name} = {first!r} is out of range: {p.name} must be {p.range_text()}")
+        tiny = (np.abs(a) < SMALLEST) & (a != 0)
+        if np.any(tiny):
+            first = float(a[tiny].flat[0])
+            raise InputError(too_small_text(p.name, first, p.unit, p.zero_allowed or p.minimum < 0))
         out.append(a)
     return tuple(out)

@@ -442,3 +442,74 @@ def test_row15_optimise_json_has_the_analyse_names_and_keeps_the_old(capsys):
     car = O.Problem().rms([res["x"][n] for n in PARAMETERS])
     assert math.isclose(res["rms"]["body_acc_m_s2"], car["body_acc"])
     assert set(json.loads(js)["rms"]["exact"]) == {"body_acc_m_s2", "suspension_travel_m", "tyre_load_ratio"}
+
+
+# --- issue 21 ------------------------------------------------------------------------------
+# T1, T2: parameters too small for floating point (subnormal) are refused, naming the flag
+
+
+@pytest.mark.parametrize("cmd", [["analyse", "--json"], ["report"], ["simulate", "--road", "bump"]])
+@pytest.mark.parametrize("name", PARAMETERS)
+def test_issue21_T1_subnormal_parameter_flag_is_one_line_naming_the_flag(cmd, name, capsys):
+    from qcar_sym.symbols import info
+
+    allowed = f"0 or >= 1e-300 {info(name).unit}" if name == "cs" else f">= 1e-300 {info(name).unit}"
+    for value in ("5e-324", "2.2e-308", "1e-301"):
+        code, out, err = error_of([*cmd, f"--{name}", value], capsys)
+        one_line(code, out, err, f"argument --{name}: {name} = {float(value)!r} is out of range")
+        assert f"{name} must be {allowed}, finite" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (
+            ["analyse", "--param", "m1=5e-324"],
+            "--param: m1 = 5e-324 is out of range: m1 must be >= 1e-300 kg",
+        ),
+        (
+            ["analyse", "--json", "--param", "cs=1e-310"],
+            "--param: cs = 1e-310 is out of range: cs must be 0 or",
+        ),
+        (["analyse", "--model", "half", "--param", "ms=5e-324"], "--param: ms = 5e-324 is out of range"),
+        (["simulate", "--road", "bump", "--param", "k2=5e-324"], "--param: k2 = 5e-324 is out of range"),
+        (["analyse", "--ct", "5e-324"], "--ct: ct = 5e-324 is out of range: ct must be 0 or >= 1e-300"),
+    ],
+)
+def test_issue21_T2_subnormal_param_is_one_line_naming_the_flag(argv, message, capsys):
+    one_line(*error_of(argv, capsys), message)
+
+
+def test_issue21_T1_subnormal_in_a_params_file_and_the_python_api(tmp_path, capsys):
+    from qcar_sym import QuarterCar
+    from qcar_sym.params import check_arrays
+    from qcar_sym.vehicle import Vehicle, check_model_arrays
+
+    f = tmp_path / "car.json"
+    f.write_text('{"m1": 5e-324, "m2": 33, "cs": 1600, "k1": 9000, "k2": 200000}')
+    one_line(*error_of(["analyse", "--params", str(f)], capsys), "--params: m1 = 5e-324 is out of range")
+    one_line(
+        *error_of(["analyse", "--model", "quarter", "--params", str(f)], capsys),
+        "--params: m1 = 5e-324 is out of range",
+    )
+    with pytest.raises(InputError, match="m2 = 1e-320 is out of range: m2 must be >= 1e-300 kg"):
+        QuarterCar(m1=200, m2=1e-320, cs=1600, k1=9000, k2=2e5)
+    with pytest.raises(InputError, match="ms = 5e-324 is out of range"):
+        Vehicle.from_mapping("half", {"ms": 5e-324})
+    vals = dict(m1=[200.0, 5e-324], m2=33.0, cs=1600.0, k1=9000.0, k2=2e5)
+    with pytest.raises(InputError, match="m1 = 5e-324 is out of range"):
+        check_arrays(**vals)
+    with pytest.raises(InputError, match="m1 = 5e-324 is out of range"):
+        check_model_arrays("quarter", vals)
+    # the boundary and zero (where allowed) still pass
+    assert QuarterCar(m1=1e-300, m2=33, cs=0.0, k1=9000, k2=2e5).m1 == 1e-300
+    check_arrays(**{**vals, "m1": [200.0, 1e-300], "cs": [0.0, 1e-300]})
+
+
+def test_issue21_T1_the_out_of_range_message_survives_underflowing_ratios(capsys):
+    from qcar_sym import QuarterCar
+    from qcar_sym.cli.common import out_of_model_range
+
+    # m1 / 200 underflows to a subnormal: the decades are still computed (no math domain error)
+    err = out_of_model_range(QuarterCar(m1=1e-300, m2=1e-300, cs=1e-300, k1=1e-300, k2=1e-300), "x")
+    assert "k2 = 1e-300 N/m is outside the range" in str(err)

@@ -83,6 +83,14 @@ def uses_model_path(args) -> bool:
     return args.model is not None or bool(args.param) or args.ct is not None
 
 
+def _checked(model, name: str, value: float, flag: str) -> float:
+    """``value`` checked against the range of parameter ``name``; the error names the flag."""
+    try:
+        return model.parameter(name).check(value)
+    except InputError as exc:
+        raise InputError(f"{flag}: {exc}") from None
+
+
 def vehicle_from_args(args):
     """The :class:`~qcar_sym.vehicle.Vehicle` the flags describe (validated, one-line errors)."""
     from ..models import get
@@ -104,11 +112,11 @@ def vehicle_from_args(args):
             raise InputError(
                 f"--{name} is a quarter-car flag; model {model.name!r} has no parameter {name!r}"
             )
-        changes[name] = v
+        changes[name] = _checked(model, name, v, f"--{name}")
     for name, v in args.param:
         if name not in model.parameter_names:
             raise InputError(
                 f"--param: unknown parameter {name!r} of model {model.name!r}; known: {', '.join(model.parameter_names)}"
             )
-        changes[name] = v
+        changes[name] = _checked(model, name, v, "--param")
     return Vehicle.from_mapping(model, changes, base=base) if changes else base

@@ -258,8 +258,9 @@ def out_of_model_range(car: QuarterCar, what: str) -> InputError:
     It names the parameter farthest (in decades) from Tab. 1.
     """
     ref = QuarterCar.paper()
+    # decades as a difference of logarithms: a quotient of the two could underflow to 0
     spread = {
-        n: abs(math.log10(getattr(car, n) / getattr(ref, n))) if getattr(car, n) > 0 else math.inf
+        n: abs(math.log10(getattr(car, n)) - math.log10(getattr(ref, n))) if getattr(car, n) > 0 else math.inf
         for n in PARAMETERS
     }
     name = max(spread, key=spread.get)

@@ -21,7 +21,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..errors import InputError, UnknownName
+from ..errors import SMALLEST, InputError, UnknownName, too_small_text
 
 __all__ = ["Actuator", "Coordinate", "Definition", "Model", "Output", "Parameter", "Road", "Symbols"]
 
@@ -61,6 +61,8 @@ class Parameter:
         ok = math.isfinite(x) and (x >= self.minimum if self.zero_allowed else x > self.minimum)
         if not ok:
             raise InputError(f"{self.name} = {x!r} is out of range: {self.name} must be {self.range_text()}")
+        if x != 0 and abs(x) < SMALLEST:  # subnormal or nearly: not resolved (params.SMALLEST)
+            raise InputError(too_small_text(self.name, x, self.unit, self.zero_allowed or self.minimum < 0))
         return x
 
 
