@@ -164,16 +164,16 @@ class QuarterCar:
         """
         if str(path) == "":
             raise InputError("parameter file name is empty: give the path of a JSON file")
+        from .io import FileTooLarge, read_regular
+
         p = Path(path)
         try:
-            with open(p, "rb") as fh:
-                raw = fh.read(MAX_FILE_BYTES + 1)
-            if len(raw) > MAX_FILE_BYTES:
-                raise InputError(
-                    f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
-                    f"(a JSON object {_EXPECTED})"
-                )
-            text = raw.decode("utf-8")
+            text = read_regular(p, MAX_FILE_BYTES).decode("utf-8")  # a FIFO or device: refused
+        except FileTooLarge:
+            raise InputError(
+                f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
+                f"(a JSON object {_EXPECTED})"
+            ) from None
         except OSError as exc:
             raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
         except UnicodeDecodeError:

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SMALLEST, InputError, too_small_text
+from .io import FileTooLarge, read_regular
 from .models import get as get_model
 from .models.base import Model
 
@@ -42,12 +43,11 @@ def _read_json(path: str | Path, expected: str):
     if str(path) == "":
         raise InputError("parameter file name is empty")
     try:
-        with p.open("rb") as fh:
-            raw = fh.read(MAX_PARAMS_BYTES + 1)
+        raw = read_regular(p, MAX_PARAMS_BYTES)  # a FIFO, device or directory: refused unread
+    except FileTooLarge:
+        raise InputError(f"parameter file {p.as_posix()} is larger than {MAX_PARAMS_BYTES} bytes") from None
     except OSError as exc:
         raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
-    if len(raw) > MAX_PARAMS_BYTES:
-        raise InputError(f"parameter file {p.as_posix()} is larger than {MAX_PARAMS_BYTES} bytes")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:

@@ -1,11 +1,13 @@
 """Regression tests of the hostile-input table of issue 13, one (or more) per row."""
 
+import contextlib
 import json
 import math
 import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -135,7 +137,11 @@ def test_row03_params_file_size_cap(tmp_path, capsys):
         fh.truncate(MAX_FILE_BYTES + 1)  # sparse: no disk used
     one_line(*error_of(["analyse", "--json", "--params", str(big)], capsys), "is too large: must be <=")
     if os.path.exists("/dev/zero"):
-        one_line(*error_of(["analyse", "--json", "--params", "/dev/zero"], capsys), "is too large")
+        # a device is refused before a byte is read (issue 21, H2)
+        one_line(
+            *error_of(["analyse", "--json", "--params", "/dev/zero"], capsys),
+            "--params: cannot read parameter file /dev/zero: it is a character device, not a regular file",
+        )
 
 
 # --- row 4: a window without road content -------------------------------------------------
@@ -513,3 +519,80 @@ def test_issue21_T1_the_out_of_range_message_survives_underflowing_ratios(capsys
     # m1 / 200 underflows to a subnormal: the decades are still computed (no math domain error)
     err = out_of_model_range(QuarterCar(m1=1e-300, m2=1e-300, cs=1e-300, k1=1e-300, k2=1e-300), "x")
     assert "k2 = 1e-300 N/m is outside the range" in str(err)
+
+
+# H2: file arguments are read without blocking: a FIFO, a device or a folder is refused at once
+
+
+@contextlib.contextmanager
+def _fifo(path):
+    """A FIFO without a writer at ``path``.  Guard (not a timing assert): should a command
+    block in opening it, a writer opens and closes it after 20 s, so the read ends (empty
+    content, a different message) and the test fails instead of hanging."""
+    os.mkfifo(path)
+    done = threading.Event()
+
+    def unblock():
+        if not done.wait(20.0):
+            try:
+                os.close(os.open(path, os.O_WRONLY | os.O_NONBLOCK))
+            except OSError:
+                pass
+
+    t = threading.Thread(target=unblock, daemon=True)
+    t.start()
+    try:
+        yield path
+    finally:
+        done.set()
+        t.join()
+
+
+@pytest.mark.parametrize(
+    "cmd",
+    [
+        ["analyse", "--json"],
+        ["report"],
+        ["simulate", "--road", "bump"],
+        ["analyse", "--model", "half"],
+        ["simulate", "--road", "bump", "--model", "quarter"],
+        ["optimise", "--method", "sqp", "--model", "quarter", "--vary", "cs=500:3000"],
+    ],
+)
+def test_issue21_H2_a_fifo_device_or_folder_as_params_is_refused_at_once(cmd, tmp_path, capsys):
+    with _fifo(tmp_path / "car.json") as fifo:
+        one_line(
+            *error_of([*cmd, "--params", str(fifo)], capsys),
+            f"--params: cannot read parameter file {fifo.as_posix()}: it is a FIFO (named pipe), not a regular file",
+        )
+    one_line(*error_of([*cmd, "--params", str(tmp_path)], capsys), "it is a directory, not a regular file")
+    if os.path.exists("/dev/zero"):
+        one_line(*error_of([*cmd, "--params", "/dev/zero"], capsys), "--params: cannot read parameter file")
+
+
+def test_issue21_H2_a_fifo_among_the_notebooks_is_refused_before_any_runs(tmp_path, capsys):
+    nb = tmp_path / "nb"
+    nb.mkdir()
+    with _fifo(nb / "00-overview.ipynb") as fifo:
+        code, out, err = error_of(
+            ["book", "--stored", "--notebooks", str(nb), "--out", str(tmp_path / "o")], capsys
+        )
+        one_line(code, out, err, f"--notebooks: cannot read {fifo.as_posix()}: it is a FIFO")
+    assert not (tmp_path / "o").exists()
+
+
+def test_issue21_H2_read_regular_is_the_one_reader(tmp_path):
+    from qcar_sym.io import FileTooLarge, NotRegularFile, read_regular
+
+    f = tmp_path / "a.json"
+    f.write_bytes(b"12345")
+    assert read_regular(f, 5) == b"12345"
+    with pytest.raises(FileTooLarge):
+        read_regular(f, 4)
+    link = tmp_path / "link.json"
+    link.symlink_to(f)
+    assert read_regular(link, 5) == b"12345"
+    with pytest.raises(NotRegularFile, match="symbolic link"):
+        read_regular(link, 5, follow_symlinks=False)
+    with _fifo(tmp_path / "p") as fifo, pytest.raises(NotRegularFile, match="FIFO"):
+        read_regular(fifo, 5)

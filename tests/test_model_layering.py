@@ -15,7 +15,7 @@ ALLOWED = {
     "models": {"models"},
     "derivation.model": {"models", "diskcache"},
     "kernels.model": {"models", "derivation", "kernels", "diskcache"},
-    "vehicle": {"models"},
+    "vehicle": {"models", "io"},  # io: the one non-blocking file reader (a leaf module)
     "lti": {"models", "kernels", "vehicle", "rms"},
     "road_rms": {"models", "kernels", "vehicle", "lti", "rms"},
     "model_summary": {"models", "lti", "road_rms", "vehicle"},

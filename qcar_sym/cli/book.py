@@ -29,6 +29,21 @@ def _notebook_name(text: str) -> str:
     return key
 
 
+def _check_notebook_files(folder) -> None:
+    """Every course notebook present in ``--notebooks`` is a regular file (a FIFO or a device
+    would block or never end the read): refused before any notebook runs."""
+    from ..course import COURSE
+    from ..io import check_regular
+
+    for name, _ in COURSE:
+        path = folder / name
+        if path.exists():
+            try:
+                check_regular(path)
+            except OSError as exc:
+                raise InputError(f"--notebooks: cannot read {path.as_posix()}: {exc.strerror}") from None
+
+
 def run(args) -> int:
     import sys
     from pathlib import Path
@@ -41,6 +56,7 @@ def run(args) -> int:
         raise InputError(
             f"--notebooks {args.notebooks!r} is not a folder: --notebooks must be an existing folder"
         )
+    _check_notebook_files(Path(args.notebooks))
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise InputError(f"--out {args.out!r} is a file: --out must be a folder (created if missing)")
     check_writable(Path(args.out) / "index.html")  # before any notebook runs
