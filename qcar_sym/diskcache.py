@@ -7,8 +7,19 @@ derivation and kernel modules, the model's own file) together with the SymPy and
 Python versions and :data:`FORMAT`, so an entry written by another commit, another
 SymPy or another Python is never used.  A cached kernel runs the same code as a fresh
 one: a derived kernel is also compiled from the source text it stores, so the two
-give bit-identical numbers.  Derived SymPy expressions (:func:`persistent`) are stored
-pickled; an unpickled expression is equal to, and prints as, the derived one.
+give bit-identical numbers.  Derived SymPy values (:func:`persistent`) are stored as
+data (:mod:`qcar_sym.sym_json`: ``srepr`` text read back by a whitelist parser, never
+``eval`` or pickle); a value is stored only if it reads back equal to, and printing as,
+the derived one.
+
+Trust: nothing read from the directory is unpickled, evaluated or imported.  Kernel
+source is compiled, but only after its syntax tree is checked to be one function of
+arithmetic on its arguments and allowed NumPy functions (no imports, no attribute
+other than ``numpy.<allowed>``, no other names: :func:`qcar_sym.kernels.check_source`).
+Whoever can write the directory can still make the cached numbers wrong (as with any
+file a program reads), so the directory is created private (0700).  Files are read
+only if regular (not a FIFO, device or symbolic link) and at most
+:data:`MAX_ENTRY_BYTES` long; ``cache info`` and ``prune`` read nothing else.
 
 Where: ``$QCAR_SYM_CACHE_DIR`` if set, else the user cache directory of
 :mod:`platformdirs`.  Writes are atomic (temporary file, then :func:`os.replace`).  A
@@ -27,7 +38,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import pickle
+import stat
 import sys
 import tempfile
 from dataclasses import dataclass, field
@@ -35,24 +46,33 @@ from functools import cache as _memo
 from functools import wraps
 from pathlib import Path
 
+from .io import read_regular
+from .sym_json import storable
+
 __all__ = [
     "persistent",
     "ENV",
     "FORMAT",
+    "MAX_ENTRY_BYTES",
     "STATS",
     "CacheInfo",
     "clear",
     "directory",
     "info",
     "load",
+    "prune",
     "source_key",
+    "storable",
     "store",
 ]
 
 #: Environment variable naming the cache directory.
 ENV = "QCAR_SYM_CACHE_DIR"
-#: Version of the entry layout; bump it when the entry format changes.
-FORMAT = 1
+#: Version of the entry layout; bump it when the entry format changes (2: derived
+#: values as JSON data instead of pickles; every entry names the extra files of its key).
+FORMAT = 2
+#: Largest entry read [bytes] (the largest derived entry is about 0.1 MB).
+MAX_ENTRY_BYTES = 16 * 1024 * 1024
 _PKG = Path(__file__).resolve().parent
 #: Files (relative to the package) whose source derives kernels; directories mean all
 #: their ``*.py``.  A model's own file is added to the key of its kernels.
@@ -65,6 +85,7 @@ SOURCES = (
     "models/__init__.py",
     "models/base.py",
     "diskcache.py",
+    "sym_json.py",
 )
 
 
@@ -76,6 +97,7 @@ class Stats:
     misses: int = 0
     rebuilt: int = 0  # entries present but unusable (corrupt, foreign key, failing source)
     write_errors: int = 0
+    unstored: int = 0  # values derived but not stored (they would not read back the same)
     last_error: str = ""
 
 
@@ -101,7 +123,7 @@ def _files(rel: str) -> list[Path]:
 
 @_memo
 def _file_digest(path: str) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    return hashlib.sha256(read_regular(path, MAX_ENTRY_BYTES)).hexdigest()
 
 
 @_memo
@@ -131,34 +153,59 @@ def _digest(payload: dict) -> str:
     return hashlib.sha256(body.encode()).hexdigest()
 
 
-def load(name: str, key: str) -> dict | None:
-    """The stored payload of kernel ``name`` under ``key``, or None (absent or unusable)."""
-    path = directory() / entry_name(name, key)
+def _read(path: Path) -> dict | None:
+    """The JSON object of the regular file ``path`` (never a FIFO, device or link), or None."""
     try:
-        raw = path.read_bytes()
-    except OSError:
+        payload = json.loads(read_regular(path, MAX_ENTRY_BYTES, follow_symlinks=False).decode("utf-8"))
+    except (OSError, ValueError, RecursionError):
         return None
-    try:
-        payload = json.loads(raw.decode("utf-8"))
-        ok = (
-            isinstance(payload, dict)
-            and payload.get("format") == FORMAT
-            and payload.get("name") == name
-            and payload.get("key") == key
-            and isinstance(payload.get("source"), str)
-            and payload.get("digest") == _digest(payload)
-        )
-    except (ValueError, RecursionError):
-        ok = False
+    return payload if isinstance(payload, dict) else None
+
+
+def load(name: str, key: str, field: str = "source") -> dict | None:
+    """The stored payload of ``name`` under ``key``, or None (absent or unusable).
+
+    ``field`` is the member the payload must have: ``"source"`` (a kernel, a string) or
+    ``"value"`` (a derived value of :func:`persistent`).
+    """
+    path = directory() / entry_name(name, key)
+    if not os.path.lexists(path):
+        return None
+    payload = _read(path)
+    ok = (
+        payload is not None
+        and payload.get("format") == FORMAT
+        and payload.get("name") == name
+        and payload.get("key") == key
+        and field in payload
+        and (field != "source" or isinstance(payload["source"], str))
+        and payload.get("digest") == _digest(payload)
+    )
     if not ok:
         STATS.rebuilt += 1
         return None
     return payload
 
 
-def store(name: str, key: str, payload: dict) -> bool:
-    """Write an entry atomically; False (and nothing raised) when the directory is unusable."""
-    payload = {**payload, "format": FORMAT, "name": name, "key": key}
+def _relative(files) -> list[str] | None:
+    """``files`` relative to the package (posix), or None if one lies outside it."""
+    out = []
+    for f in files:
+        try:
+            out.append(Path(f).resolve().relative_to(_PKG).as_posix())
+        except ValueError:
+            return None
+    return out
+
+
+def store(name: str, key: str, payload: dict, files: tuple[str, ...] = ()) -> bool:
+    """Write an entry atomically; False (and nothing raised) when the directory is unusable.
+
+    ``files`` are the extra files of ``key`` (:func:`source_key`); they are recorded
+    (relative to the package) so that ``info`` and ``prune`` can tell a current entry.
+    """
+    rel = _relative(files)
+    payload = {**payload, "format": FORMAT, "name": name, "key": key, "files": rel}
     payload["digest"] = _digest(payload)
     return _write_atomic(
         entry_name(name, key), lambda f: f.write(json.dumps(payload, sort_keys=True).encode())
@@ -171,13 +218,13 @@ def _write_atomic(file_name: str, write) -> bool:
     d = directory()
     tmp = None
     try:
-        d.mkdir(parents=True, exist_ok=True)
+        d.mkdir(mode=0o700, parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=Path(file_name).suffix)
         with os.fdopen(fd, "wb") as f:
             write(f)
         os.replace(tmp, d / file_name)
         return True
-    except (OSError, pickle.PicklingError, TypeError, AttributeError) as e:
+    except (OSError, TypeError, ValueError) as e:
         STATS.write_errors += 1
         STATS.last_error = f"{type(e).__name__}: {e}"
         if tmp is not None:
@@ -190,7 +237,13 @@ def _write_atomic(file_name: str, write) -> bool:
 
 @dataclass(frozen=True)
 class CacheInfo:
-    """State of the cache directory (``python -m qcar_sym cache info``)."""
+    """State of the cache directory (``python -m qcar_sym cache info``).
+
+    ``entries`` = ``current`` + ``stale`` + ``unreadable``: ``stale`` entries are of other
+    source (another commit, SymPy or Python, an older entry format), ``unreadable`` files
+    are not entries (not regular, too large, not an entry's JSON).  ``problem`` says why
+    the directory cannot be used ("" if it can).
+    """
 
     directory: str
     exists: bool
@@ -199,46 +252,115 @@ class CacheInfo:
     current: int  # entries whose key is today's source key
     bytes: int
     key: str
-    names: tuple[str, ...] = field(default=())  # kernels of today's key, sorted
+    names: tuple[str, ...] = field(default=())  # entries of today's source, sorted
+    stale: int = 0
+    unreadable: int = 0
+    problem: str = ""
+
+
+def _kind(mode: int) -> str:
+    for test, what in (
+        (stat.S_ISREG, "a file"),
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ):
+        if test(mode):
+            return what
+    return "not a directory"
+
+
+def _state(d: Path) -> tuple[bool, bool, str]:
+    """(exists, writable, problem) of the cache directory ``d``."""
+    p = d
+    while True:
+        try:
+            st = os.stat(p)
+            break
+        except (FileNotFoundError, NotADirectoryError):
+            if p == p.parent:
+                return False, False, "no existing parent folder"
+            p = p.parent
+        except OSError as exc:
+            return False, False, f"{p}: {exc.strerror}"
+    if not stat.S_ISDIR(st.st_mode):
+        what = "it" if p == d else f"{p}"
+        return False, False, f"{what} is {_kind(st.st_mode)}, not a directory"
+    return p == d, os.access(p, os.W_OK | os.X_OK), ""
+
+
+def _is_current(payload: dict | None) -> bool:
+    """Whether an entry is of today's source: its key recomputed from its recorded files."""
+    if payload is None or payload.get("format") != FORMAT or payload.get("digest") != _digest(payload):
+        return False
+    files = payload.get("files")
+    if not (isinstance(files, list) and all(isinstance(f, str) for f in files)):
+        return False  # files outside the package (not recorded): not verifiable
+    paths = []
+    for f in files:
+        rel = Path(f)
+        if rel.is_absolute() or ".." in rel.parts or rel.suffix != ".py":
+            return False
+        paths.append(str(_PKG / rel))
+    try:
+        return payload.get("key") == source_key(tuple(paths))
+    except OSError:  # a recorded file no longer exists: other source
+        return False
+
+
+def _scan(d: Path):
+    """``(path, kind, size, payload)`` of the entry-like files of ``d``: kind is "current",
+    "stale" or "unreadable"; only regular files are read (never FIFOs, devices, links)."""
+    try:
+        listing = sorted(os.scandir(d), key=lambda e: e.name)
+    except OSError:
+        return
+    for e in listing:
+        if not (e.name.endswith(".json") or e.name.endswith(".pkl")) or e.name.startswith(".tmp-"):
+            continue
+        try:
+            st = e.stat(follow_symlinks=False)
+        except OSError:
+            continue
+        if stat.S_ISDIR(st.st_mode):
+            continue
+        size = st.st_size if stat.S_ISREG(st.st_mode) else 0
+        if e.name.endswith(".pkl"):  # format 1 (pickles): never read, always of other source
+            yield Path(e.path), "stale", size, None
+            continue
+        payload = _read(Path(e.path)) if stat.S_ISREG(st.st_mode) and size <= MAX_ENTRY_BYTES else None
+        if payload is None or not {"format", "name", "key"} <= set(payload):
+            yield Path(e.path), "unreadable", size, None
+        else:
+            yield Path(e.path), "current" if _is_current(payload) else "stale", size, payload
 
 
 def info() -> CacheInfo:
-    """Count the entries (and those of today's source) without loading a kernel."""
+    """Count the entries (today's, stale, unreadable) without loading a kernel or a value."""
     d = directory()
-    files = sorted(d.glob("*.json")) if d.is_dir() else []
-    pickles = sorted(d.glob("*.pkl")) if d.is_dir() else []
-    key = source_key()
-    today = {key, *_model_keys()}
-    current, size, names = 0, 0, []
-    for f in files:
-        try:
-            size += f.stat().st_size
-            payload = json.loads(f.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            continue
-        if isinstance(payload, dict) and payload.get("format") == FORMAT and payload.get("key") in today:
-            current += 1
-            names.append(str(payload.get("name")))
-    for f in pickles:
-        try:
-            size += f.stat().st_size
-            with open(f, "rb") as fh:
-                head = pickle.load(fh)  # the header: (format, name, key)
-        except Exception:
-            continue
-        if isinstance(head, tuple) and len(head) == 3 and head[0] == FORMAT and head[2] in today:
-            current += 1
-            names.append(str(head[1]))
-    files = files + pickles
-    writable = os.access(d, os.W_OK) if d.is_dir() else os.access(_first_existing(d), os.W_OK)
-    return CacheInfo(str(d), d.is_dir(), writable, len(files), current, size, key, tuple(sorted(names)))
-
-
-def _model_keys() -> set[str]:
-    """Today's keys of every registered model's kernels."""
-    from .models import get, names
-
-    return {source_key(model_files(get(n))) for n in names()}
+    exists, writable, problem = _state(d)
+    counts = {"current": 0, "stale": 0, "unreadable": 0}
+    size, names = 0, []
+    if exists:
+        for _, kind, n, payload in _scan(d):
+            counts[kind] += 1
+            size += n
+            if kind == "current":
+                names.append(str(payload.get("name")))
+    return CacheInfo(
+        str(d),
+        exists,
+        writable,
+        sum(counts.values()),
+        counts["current"],
+        size,
+        source_key(),
+        tuple(sorted(names)),
+        counts["stale"],
+        counts["unreadable"],
+        problem,
+    )
 
 
 def model_files(model) -> tuple[str, ...]:
@@ -269,34 +391,22 @@ def _model_file_closure(path: str) -> tuple[str, ...]:
     return tuple(sorted(str(s) for s in seen))
 
 
-def _first_existing(p: Path) -> Path:
-    while not p.exists() and p != p.parent:
-        p = p.parent
-    return p
-
-
 def prune() -> int:
-    """Delete the entries of other source (older commits, other SymPy); the number deleted."""
+    """Delete the stale entries (other source: older commits, other SymPy or Python, older
+    formats) and the unreadable files named like entries; the number deleted.  An entry of
+    today's source is never deleted."""
     d = directory()
-    if not d.is_dir():
+    if not _state(d)[0]:
         return 0
-    today = {source_key(), *_model_keys()}
     n = 0
-    for f in [*d.glob("*.json"), *d.glob("*.pkl")]:
+    for path, kind, _, _ in list(_scan(d)):
+        if kind == "current":
+            continue
         try:
-            if f.suffix == ".json":
-                key = json.loads(f.read_text(encoding="utf-8")).get("key")
-            else:
-                with open(f, "rb") as fh:
-                    key = pickle.load(fh)[2]
-        except Exception:  # unreadable: not an entry of today either
-            key = None
-        if key not in today:
-            try:
-                f.unlink()
-                n += 1
-            except OSError:
-                pass
+            path.unlink()  # a link itself, never its target
+            n += 1
+        except OSError:
+            pass
     return n
 
 
@@ -313,38 +423,6 @@ def clear() -> int:
         except OSError:
             pass
     return n
-
-
-def _pickle_name(name: str, key: str) -> str:
-    return entry_name(name, key)[:-5] + ".pkl"
-
-
-def _load_pickle(name: str, key: str):
-    path = directory() / _pickle_name(name, key)
-    try:
-        fh = open(path, "rb")
-    except OSError:
-        return _MISSING
-    with fh:
-        try:
-            head = pickle.load(fh)
-            if head != (FORMAT, name, key):
-                raise ValueError("foreign entry")
-            return pickle.load(fh)
-        except Exception:  # truncated, garbage, foreign: derive again
-            STATS.rebuilt += 1
-            return _MISSING
-
-
-def _store_pickle(name: str, key: str, value) -> None:
-    def write(f):
-        pickle.dump((FORMAT, name, key), f)
-        pickle.dump(value, f)
-
-    _write_atomic(_pickle_name(name, key), write)
-
-
-_MISSING = object()
 
 
 def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = ()):
@@ -371,6 +449,8 @@ def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = (
         @_memo
         @wraps(f)
         def cached(*args, **kwargs):
+            from . import sym_json
+
             files = tuple(str(_PKG / s) for s in sources)
             if model_arg:
                 from .models import get
@@ -378,13 +458,25 @@ def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = (
                 files += model_files(get(args[0]))
             key = source_key(files)
             name = f"{label}{args!r}{sorted(kwargs.items())!r}"
-            value = _load_pickle(name, key)
-            if value is not _MISSING:
-                STATS.hits += 1
-                return value
+            payload = load(name, key, "value")
+            if payload is not None:
+                try:
+                    value = sym_json.decode(payload["value"])
+                except (ValueError, TypeError, RecursionError):  # not data we wrote: derive again
+                    STATS.rebuilt += 1
+                else:
+                    STATS.hits += 1
+                    return value
             STATS.misses += 1
             value = f(*args, **kwargs)
-            _store_pickle(name, key, value)
+            try:
+                data = sym_json.encode(value)
+            except sym_json.Unstorable:
+                data = None
+            if data is not None and sym_json.roundtrips(value, data):
+                store(name, key, {"value": data}, files)
+            else:
+                STATS.unstored += 1
             return value
 
         return cached

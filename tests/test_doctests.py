@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 
-@pytest.mark.parametrize("name", ["qcar_sym.formula", "qcar_sym.check"])
+@pytest.mark.parametrize("name", ["qcar_sym.formula", "qcar_sym.check", "qcar_sym.sym_json"])
 def test_docstring_examples_run(name):
     mod = importlib.import_module(name)
     result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)

@@ -27,10 +27,14 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(asdict(i), indent=2))
         return 0
-    state = "writable" if i.writable else "not writable (kernels are derived in every process)"
-    print(f"directory: {i.directory} ({'exists' if i.exists else 'not created yet'}, {state})")
+    if i.problem:
+        print(f"directory: {i.directory} (unusable: {i.problem}; kernels are derived in every process)")
+    else:
+        state = "writable" if i.writable else "not writable (kernels are derived in every process)"
+        print(f"directory: {i.directory} ({'exists' if i.exists else 'not created yet'}, {state})")
+    unreadable = f", {i.unreadable} unreadable (not entries)" if i.unreadable else ""
     print(
-        f"entries: {i.entries} ({i.current} of today's source, {i.entries - i.current} stale), {i.bytes} bytes"
+        f"entries: {i.entries} ({i.current} of today's source, {i.stale} stale{unreadable}), {i.bytes} bytes"
     )
     print(f"source key: {i.key[:16]} (hash of the deriving source, SymPy and Python versions)")
     for name in i.names:
@@ -45,7 +49,8 @@ def register(sub) -> None:
         description=(
             "Derived kernels are stored as generated source, keyed on a hash of the source that "
             "derives them and the SymPy version. 'info' shows where and what; 'prune' deletes the "
-            "entries of other source (older commits); 'clear' deletes all entries (they are derived "
+            "entries of other source (older commits) and unreadable files named like entries, never "
+            "an entry of today's source; 'clear' deletes all entries (they are derived "
             "again when next needed). QCAR_SYM_CACHE_DIR overrides the "
             "directory."
         ),

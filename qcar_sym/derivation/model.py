@@ -19,7 +19,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..diskcache import persistent
+from ..diskcache import persistent, storable
 from ..errors import InputError, UnknownName
 from ..models import get as get_model
 from ..models.base import Definition, Symbols
@@ -44,6 +44,7 @@ __all__ = [
 s = sp.Symbol("s")
 
 
+@storable
 @dataclass(frozen=True)
 class Matrices:
     """``M q'' + C q' + K q = F u + Gk r + Gc r'`` (n x n, n x m_u, n x m_r)."""
@@ -56,6 +57,7 @@ class Matrices:
     Gc: sp.Matrix
 
 
+@storable
 @dataclass(frozen=True)
 class OutputRow:
     """``y = Cq q + Cv q' + Ca q'' + Dr r + Drd r' + Du u`` (1 x n, 1 x m_r, 1 x m_u rows)."""

@@ -13,6 +13,7 @@ only on a cache miss.
 
 from __future__ import annotations
 
+import ast
 import builtins
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -29,7 +30,9 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Spec",
+    "UnsafeSource",
     "characteristic_polynomial",
+    "check_source",
     "compiled",
     "lambdify_array",
     "mck",
@@ -150,6 +153,120 @@ def _namespace() -> dict:
     return ns
 
 
+class UnsafeSource(ValueError):
+    """Kernel source that is not one function of arithmetic and allowed NumPy functions."""
+
+
+#: NumPy names (functions and constants) that kernel source read from the cache may use,
+#: bare (``sqrt``, as lambdify prints them after ``from numpy import *``) or as ``numpy.NAME``.
+NUMPY_NAMES = frozenset(
+    """sqrt cbrt square exp exp2 expm1 log log2 log10 log1p sin cos tan arcsin arccos arctan
+    arctan2 sinh cosh tanh arcsinh arccosh arctanh abs absolute sign real imag conjugate conj
+    angle hypot power maximum minimum amax amin fmax fmin floor ceil heaviside select where
+    logical_and logical_or logical_not logical_xor isnan isinf isfinite array asarray
+    pi e inf nan euler_gamma""".split()
+)
+_ALLOWED_NODES = (
+    ast.Expr, ast.Name, ast.Load, ast.Store, ast.Constant, ast.BinOp, ast.UnaryOp, ast.Call,
+    ast.keyword, ast.List, ast.Tuple, ast.Compare, ast.Attribute, ast.IfExp, ast.BoolOp,
+    ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow, ast.USub, ast.UAdd, ast.Not,
+    ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE, ast.And, ast.Or,
+)  # fmt: skip
+_MAX_LITERAL_EXPONENT = 1000
+_MAX_SOURCE_CHARS = 1_000_000  # the largest library kernel has about 13000
+
+
+def _literal(node) -> float | None:
+    """The number a literal (``2``, ``-1.0``, ``3/2``) stands for, else None."""
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        return node.value
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.UAdd):
+        v = _literal(node.operand)
+        return None if v is None else -v if isinstance(node.op, ast.USub) else v
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div):
+        a, b = _literal(node.left), _literal(node.right)
+        return None if a is None or not b else a / b
+    return None
+
+
+def check_source(source: str) -> None:
+    """Raise :class:`UnsafeSource` unless ``source`` is what lambdify writes for our kernels.
+
+    Accepted: one ``def _lambdifygenerated(<plain arguments>):`` whose body assigns
+    names and returns, using only the arguments, names it assigned, numeric constants,
+    arithmetic, comparisons and calls of :data:`NUMPY_NAMES` (bare or ``numpy.NAME``);
+    a list or tuple only as the returned value; a power's exponent is an expression or a
+    literal of magnitude <= 1000.  No imports, no other attributes, names, subscripts,
+    strings, lambdas, loops or definitions: text read from the cache directory can
+    compute (wrong numbers at worst), never act.  (It bounds what the code can do, not
+    how long it may take: the cache directory is as trusted as any file read.)
+    """
+    if not isinstance(source, str) or len(source) > _MAX_SOURCE_CHARS:
+        raise UnsafeSource("not a string of kernel source, or too long")
+    try:
+        tree = ast.parse(source, mode="exec")
+    except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
+        raise UnsafeSource(f"not Python: {exc}") from None
+    if len(tree.body) != 1 or not isinstance(tree.body[0], ast.FunctionDef):
+        raise UnsafeSource("not one function definition")
+    fn = tree.body[0]
+    a = fn.args
+    if (
+        fn.name != "_lambdifygenerated"
+        or fn.decorator_list
+        or fn.returns is not None
+        or a.posonlyargs
+        or a.vararg
+        or a.kwonlyargs
+        or a.kwarg
+        or a.defaults
+        or a.kw_defaults
+        or any(x.annotation is not None for x in a.args)
+        or not fn.body
+    ):
+        raise UnsafeSource("not a plain _lambdifygenerated(...) function")
+    known = {x.arg for x in a.args}
+    for i, stmt in enumerate(fn.body):
+        last = i == len(fn.body) - 1
+        if last and isinstance(stmt, ast.Return) and stmt.value is not None:
+            exprs = [stmt.value]
+        elif not last and isinstance(stmt, ast.Assign) and len(stmt.targets) == 1:
+            if not isinstance(stmt.targets[0], ast.Name):
+                raise UnsafeSource("an assignment to something other than a name")
+            exprs = [stmt.value]
+        elif not last and isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant) and i == 0:
+            continue  # a docstring
+        else:
+            raise UnsafeSource(f"statement {i + 1} is not an assignment or the final return")
+        for e in exprs:
+            top = e.elts if isinstance(e, ast.List | ast.Tuple) and isinstance(stmt, ast.Return) else [e]
+            for node in (n for t in top for n in ast.walk(t)):
+                if not isinstance(node, _ALLOWED_NODES) or isinstance(node, ast.List | ast.Tuple):
+                    raise UnsafeSource(f"{type(node).__name__} is not allowed")
+                if isinstance(node, ast.Constant) and type(node.value) not in (int, float, complex, bool):
+                    raise UnsafeSource("a constant other than a number")
+                if isinstance(node, ast.Attribute) and not (
+                    isinstance(node.value, ast.Name) and node.value.id == "numpy" and node.attr in NUMPY_NAMES
+                ):
+                    raise UnsafeSource(f"attribute {node.attr!r} is not allowed")
+                if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load):
+                    if node.id not in known and node.id not in NUMPY_NAMES and node.id not in ("numpy", "I"):
+                        raise UnsafeSource(f"name {node.id!r} is not allowed")
+                if isinstance(node, ast.Call) and not (
+                    (isinstance(node.func, ast.Name) and node.func.id in NUMPY_NAMES)
+                    or isinstance(node.func, ast.Attribute)
+                ):
+                    raise UnsafeSource("a call of something other than a NumPy function")
+                if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+                    v = _literal(node.right)
+                    if v is not None and abs(v) > _MAX_LITERAL_EXPONENT:
+                        raise UnsafeSource(f"exponent {v} is out of range")
+                    if v is None and _literal(node.left) is not None:
+                        raise UnsafeSource("a number raised to a computed power")
+        if isinstance(stmt, ast.Assign):
+            known.add(stmt.targets[0].id)
+
+
 def _kernel(payload: dict) -> Callable:
     """The broadcasting kernel of a payload (its source compiled in lambdify's namespace)."""
     ns = dict(_namespace())
@@ -192,6 +309,7 @@ def compiled(name: str, build: Callable[[], Spec], files: tuple[str, ...] = ()) 
     payload = disk.load(name, key)
     if payload is not None:
         try:
+            check_source(payload["source"])  # before it is compiled (see the trust note of diskcache)
             k = _kernel(payload)
             with np.errstate(all="ignore"):  # a trial call: the stored source must run
                 k(*([1.0] * len(payload["args"])))
@@ -201,7 +319,12 @@ def compiled(name: str, build: Callable[[], Spec], files: tuple[str, ...] = ()) 
             disk.STATS.rebuilt += 1
     disk.STATS.misses += 1
     payload = _generate(build())
-    disk.store(name, key, payload)
+    try:
+        check_source(payload["source"])
+    except UnsafeSource:  # would be refused on reading: derived in every process instead
+        disk.STATS.unstored += 1
+    else:
+        disk.store(name, key, payload, files)
     return _kernel(payload), payload["meta"]
 
 
