@@ -323,8 +323,17 @@ def _wait_until_running(p, lib="scipy/linalg", limit=60.0):
 SIGINT_ARGS = ["simulate", "--road", "iso8608:C", "--duration", "900", "--controller", "fuzzy", "--json"]
 
 
+def _this_checkout_first() -> dict:
+    """The environment of a child ``python -m qcar_sym`` run from another folder: this
+    checkout's package first (an installed qcar_sym, e.g. an editable install of another
+    checkout, would otherwise be the one tested)."""
+    root = str(Path(__file__).resolve().parent.parent)
+    path = os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH", "")) if p)
+    return {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": path}
+
+
 def test_row10_real_sigint_in_a_subprocess(tmp_path):
-    env = {**os.environ, "PYTHONHASHSEED": "0"}
+    env = _this_checkout_first()
     p = subprocess.Popen(
         # the fuzzy loop steps in Python: 900 s of road take far longer than the wait below
         # (the passive car's exact ZOH stepping can finish first with a warm kernel cache)
@@ -344,6 +353,39 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
     out, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
     assert err.strip() == "qcar_sym: interrupted" and out == ""
+
+
+_KI_IN_EVAL = """
+import runpy, sys
+from qcar_sym import summary
+
+def analyse(car):  # a Ctrl-C that arrives while code runs from a string (SymPy's sympify)
+    eval("__import__('os').kill(__import__('os').getpid(), __import__('signal').SIGINT)"
+         " or __import__('time').sleep(60)")
+
+summary.analyse = analyse
+sys.argv = ["qcar_sym", "analyse", "--json"]
+runpy.run_module("qcar_sym", run_name="__main__", alter_sys=True)
+"""
+
+
+def test_row10_a_ctrl_c_inside_eval_still_exits_130(tmp_path):
+    """Why the real-SIGINT test failed under load (issue 21): with a cold cache the
+    signal came while SymPy ran ``eval`` of a string; CPython then marks the interrupt
+    unhandled and ``python -m`` re-raises SIGINT at exit (-2) although main caught it.
+    Deterministic: the interrupt is raised inside ``eval`` here, every time."""
+    (tmp_path / "ki_in_eval.py").write_text(_KI_IN_EVAL)
+    p = subprocess.run(
+        [sys.executable, "-m", "ki_in_eval"],
+        capture_output=True,
+        text=True,
+        env=_this_checkout_first(),
+        cwd=tmp_path,
+        timeout=120,  # a guard only
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert p.returncode == 130, (p.returncode, p.stderr)
+    assert p.stderr.strip() == "qcar_sym: interrupted" and p.stdout == ""
 
 
 # --- row 11: one rule for the case of names ------------------------------------------------

@@ -159,8 +159,15 @@ def test_a_read_only_directory_still_works_and_leaves_no_temporary_file(cache_di
     assert f(1.0, 4.0)[1] == pytest.approx(4 * np.exp(-1.0))
 
 
+def _env(**extra) -> dict:
+    """A child's environment with this checkout's package first on the path (not an
+    installed qcar_sym of another checkout)."""
+    path = os.pathsep.join(p for p in (str(ROOT), os.environ.get("PYTHONPATH", "")) if p)
+    return {**os.environ, "PYTHONPATH": path, **extra}
+
+
 def _cli(args, env_dir, seed="0"):
-    env = {**os.environ, disk.ENV: str(env_dir), "PYTHONHASHSEED": seed}
+    env = _env(**{disk.ENV: str(env_dir), "PYTHONHASHSEED": seed})
     return subprocess.run(
         [sys.executable, "-m", "qcar_sym", *args], capture_output=True, text=True, env=env, timeout=300
     )
@@ -190,7 +197,7 @@ def test_with_a_warm_cache_the_numeric_layers_do_not_import_sympy(tmp_path):
         "LinearModel(Vehicle.default('half')).poles\n"
         "print('sympy' in sys.modules)\n"
     )
-    env = {**os.environ, disk.ENV: str(tmp_path / "c")}
+    env = _env(**{disk.ENV: str(tmp_path / "c")})
 
     def run():
         return subprocess.run(
@@ -500,7 +507,7 @@ def test_issue21_X1_the_srepr_parser_reads_what_srepr_writes():
 
 def _prompt(args, d, **kw):
     """The CLI on cache directory ``d``, with a timeout only as a guard against a hang."""
-    env = {**os.environ, disk.ENV: str(d)}
+    env = _env(**{disk.ENV: str(d)})
     return subprocess.run(
         [sys.executable, "-m", "qcar_sym", *args], capture_output=True, text=True, env=env, timeout=120, **kw
     )

@@ -132,7 +132,21 @@ def main(argv=None) -> int:
         return _main(argv)
     except KeyboardInterrupt:
         sys.stderr.write("qcar_sym: interrupted\n")
+        forget_unhandled_interrupt()
         return 130
+
+
+def forget_unhandled_interrupt() -> None:
+    """Make a handled Ctrl-C exit with 130, not by SIGINT.
+
+    CPython marks a KeyboardInterrupt that propagates out of code run from a *string*
+    (``eval``/``exec`` of text, as SymPy's ``sympify`` does while deriving) as unhandled,
+    and keeps the mark even when the interrupt is caught further out; ``python -m`` then
+    ends the process by re-raising SIGINT (exit -2 instead of 130, after our message).
+    Running any string resets the mark, so this runs one (issue 21: the SIGINT test
+    failed under load with a cold derivation cache).
+    """
+    eval("None")  # noqa: S307 (a fixed text: resets the interpreter's unhandled-interrupt mark)
 
 
 def _main(argv) -> int:
