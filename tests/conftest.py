@@ -5,12 +5,34 @@ from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 
 os.environ.setdefault("PYTHONHASHSEED", "0")
+
+
+def _no_constants_from_loaded_modules() -> None:
+    """Hypothesis (6.155 here, and since some 6.1xx) also draws numbers and strings it mines from the source
+    of every local module loaded so far (``providers._get_local_constants``), so a test file
+    run alone drew other examples than the whole suite did (issue 21: ``5e-324`` only in
+    the full run).  There is no setting for it: the pool of mined constants is made empty
+    here, so the examples depend only on the test, its strategies and Hypothesis' own
+    constants.  (Only where this Hypothesis has the mechanism; see
+    ``tests/test_cli_fuzz.py::test_examples_do_not_depend_on_the_modules_loaded``.)"""
+    try:
+        from hypothesis.internal.conjecture import providers
+        from hypothesis.internal.constants_ast import Constants
+    except ImportError:  # another layout: nothing to turn off (the test above says if not)
+        return
+    if hasattr(providers, "_get_local_constants"):
+        empty = Constants()
+        providers._get_local_constants = lambda: empty
+
+
+_no_constants_from_loaded_modules()
 settings.register_profile(
     "ci",
     max_examples=40,
     deadline=None,
     derandomize=True,
     database=None,  # no replay of local examples: every machine runs the same ones
+    # derandomize: the examples are a function of the test alone (with the constants above)
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile("ci")

@@ -7,13 +7,15 @@ exists only after success, complete; no temporary file remains).  Ctrl-C (130) i
 ``tests/test_cli_hostile.py``.  Examples are derandomised, without a database (conftest).
 """
 
+import importlib
 import json
 import re
+import sys
 import tempfile
 from pathlib import Path
 
 from conftest import error_of
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from qcar_sym.symbols import PARAMETERS
@@ -127,8 +129,13 @@ def analyse_args(draw):
     return argv
 
 
+# Every failure a fuzz run ever found stays an explicit example (issue 21: T1, T2).
 @settings(max_examples=80, suppress_health_check=SUPPRESS)
 @given(argv=analyse_args(), content=st.one_of(st.none(), st.none(), param_files))
+@example(argv=["analyse", "--m1", "5e-324"], content=None)
+@example(argv=["analyse", "--json", "--k2=5e-324"], content=None)
+@example(argv=["analyse", "--json", "--cs", "4.9e-324"], content=None)
+@example(argv=["analyse", "--json"], content=json.dumps({**TAB1, "m1": 5e-324}))
 def test_fuzz_analyse(argv, content, capsys):
     _run(argv, capsys, content, json_mode="--json" in argv)
 
@@ -140,6 +147,8 @@ def report_args(draw):
 
 @settings(max_examples=40, suppress_health_check=SUPPRESS)
 @given(argv=report_args(), content=st.one_of(st.none(), st.none(), param_files))
+@example(argv=["report", "--m1", "5e-324"], content=None)  # T1: the draw that made CI red
+@example(argv=["report", "--m2=1e-310"], content=None)
 def test_fuzz_report(argv, content, capsys):
     _run(argv, capsys, content)
 
@@ -195,6 +204,7 @@ def _cheap(argv):
     content=st.one_of(st.none(), st.none(), st.none(), param_files),
     plot=st.booleans(),
 )
+@example(argv=["simulate", "--road", "bump", "--duration", "1", "--k1", "5e-324"], content=None, plot=True)
 def test_fuzz_simulate(argv, content, plot, capsys):
     _run(argv, capsys, content, json_mode="--json" in argv, plot=plot)
 
@@ -224,3 +234,32 @@ def test_fuzz_optimise(argv, capsys):
     code, out, err = _run(argv, capsys, allowed=(0, 1, 2), json_mode="--json" in argv)
     if code == 1:
         assert "INFEASIBLE" in (err if "--json" in argv else out)
+
+
+# --- issue 21: examples that do not depend on the run ------------------------------------
+
+
+def test_examples_do_not_depend_on_the_modules_loaded(tmp_path, monkeypatch):
+    """The same test draws the same examples before and after a local module full of
+    constants is imported (Hypothesis would otherwise mine them: conftest turns it off)."""
+    seen = []
+
+    @settings(max_examples=200, derandomize=True, database=None)
+    @given(st.floats(), st.integers(), st.text(max_size=4))
+    def draw(f, i, t):
+        seen.append(repr((f, i, t)))
+
+    draw()
+    before = list(seen)
+    consts = [f"{k}.{k}25e-3" for k in range(1, 300)] + [f"'qcar{k}'" for k in range(100)]
+    consts += [str(7_000_001 + 13 * k) for k in range(300)]
+    mod = tmp_path / "qcar_mined_constants.py"
+    mod.write_text("VALUES = [" + ", ".join(consts) + "]\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    importlib.import_module("qcar_mined_constants")
+    try:
+        seen.clear()
+        draw()
+        assert seen == before, "Hypothesis examples changed with the modules loaded"
+    finally:
+        sys.modules.pop("qcar_mined_constants", None)

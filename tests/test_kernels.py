@@ -4,7 +4,7 @@ import control
 import numpy as np
 import pytest
 from conftest import cars, random_designs
-from hypothesis import given
+from hypothesis import example, given
 
 from qcar_sym import QuarterCar, kernels, linear
 from qcar_sym import derivation as D
@@ -45,6 +45,7 @@ def _padded(num, n):
 
 
 @given(cars())
+@example(QuarterCar(m1=50.0, m2=10.0, cs=18126.0, k1=1000.0, k2=782288.0))  # ss2tf round-off (issue 21)
 def test_kernels_agree_with_python_control_ss2tf(car):
     A, B = linear.state_space(car)
     for key in [*D.TRANSFER_FUNCTIONS, "body_acc/zr", "tyre_force/zr", "suspension_travel/fa"]:
@@ -59,9 +60,13 @@ def test_kernels_agree_with_python_control_ss2tf(car):
         # Compare in dimensionless time s = w0 * sigma (w0^4 = constant term of the monic
         # denominator): ss2tf's round-off is then eps-sized against O(1) coefficients,
         # where raw coefficients spanning 10 decades would hide or fake differences.
+        # ss2tf's own round-off reaches 1.6e-7 of the largest coefficient over the corners
+        # of RANGES and 3000 random cars (m1 = 50, m2 = 10, cs = 18126, k1 = 1000, k2 =
+        # 782288: -8.2e-12 for an exact 0, 1.02e-7 of 8.0e-5), hence atol 1e-6 of it; the
+        # frequency response below is the accurate check.
         scale = den[-1] ** (-np.arange(5) / 4)
         rnum = _padded(rnum / rden[0], 5) * scale
-        np.testing.assert_allclose(num * scale, rnum, rtol=1e-6, atol=1e-7 * np.max(np.abs(rnum)))
+        np.testing.assert_allclose(num * scale, rnum, rtol=1e-6, atol=1e-6 * np.max(np.abs(rnum)))
         # and, accurately, the frequency response C (jwI - A)^-1 B + D by a linear solve
         for w in (0.3, 7.0, 80.0, 900.0):
             ref_h = (C @ np.linalg.solve(1j * w * np.eye(4) - A, B[:, [j]]) + Dm[:, [j]])[0, 0]
