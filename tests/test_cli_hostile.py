@@ -1,11 +1,13 @@
 """Regression tests of the hostile-input table of issue 13, one (or more) per row."""
 
+import contextlib
 import json
 import math
 import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -135,7 +137,11 @@ def test_row03_params_file_size_cap(tmp_path, capsys):
         fh.truncate(MAX_FILE_BYTES + 1)  # sparse: no disk used
     one_line(*error_of(["analyse", "--json", "--params", str(big)], capsys), "is too large: must be <=")
     if os.path.exists("/dev/zero"):
-        one_line(*error_of(["analyse", "--json", "--params", "/dev/zero"], capsys), "is too large")
+        # a device is refused before a byte is read (issue 21, H2)
+        one_line(
+            *error_of(["analyse", "--json", "--params", "/dev/zero"], capsys),
+            "--params: cannot read parameter file /dev/zero: it is a character device, not a regular file",
+        )
 
 
 # --- row 4: a window without road content -------------------------------------------------
@@ -317,8 +323,17 @@ def _wait_until_running(p, lib="scipy/linalg", limit=60.0):
 SIGINT_ARGS = ["simulate", "--road", "iso8608:C", "--duration", "900", "--controller", "fuzzy", "--json"]
 
 
+def _this_checkout_first() -> dict:
+    """The environment of a child ``python -m qcar_sym`` run from another folder: this
+    checkout's package first (an installed qcar_sym, e.g. an editable install of another
+    checkout, would otherwise be the one tested)."""
+    root = str(Path(__file__).resolve().parent.parent)
+    path = os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH", "")) if p)
+    return {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": path}
+
+
 def test_row10_real_sigint_in_a_subprocess(tmp_path):
-    env = {**os.environ, "PYTHONHASHSEED": "0"}
+    env = _this_checkout_first()
     p = subprocess.Popen(
         # the fuzzy loop steps in Python: 900 s of road take far longer than the wait below
         # (the passive car's exact ZOH stepping can finish first with a warm kernel cache)
@@ -338,6 +353,39 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
     out, err = p.communicate(timeout=60)
     assert p.returncode == 130, err
     assert err.strip() == "qcar_sym: interrupted" and out == ""
+
+
+_KI_IN_EVAL = """
+import runpy, sys
+from qcar_sym.analysis import summary
+
+def analyse(car):  # a Ctrl-C that arrives while code runs from a string (SymPy's sympify)
+    eval("__import__('os').kill(__import__('os').getpid(), __import__('signal').SIGINT)"
+         " or __import__('time').sleep(60)")
+
+summary.analyse = analyse
+sys.argv = ["qcar_sym", "analyse", "--json"]
+runpy.run_module("qcar_sym", run_name="__main__", alter_sys=True)
+"""
+
+
+def test_row10_a_ctrl_c_inside_eval_still_exits_130(tmp_path):
+    """Why the real-SIGINT test failed under load (issue 21): with a cold cache the
+    signal came while SymPy ran ``eval`` of a string; CPython then marks the interrupt
+    unhandled and ``python -m`` re-raises SIGINT at exit (-2) although main caught it.
+    Deterministic: the interrupt is raised inside ``eval`` here, every time."""
+    (tmp_path / "ki_in_eval.py").write_text(_KI_IN_EVAL)
+    p = subprocess.run(
+        [sys.executable, "-m", "ki_in_eval"],
+        capture_output=True,
+        text=True,
+        env=_this_checkout_first(),
+        cwd=tmp_path,
+        timeout=120,  # a guard only
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    assert p.returncode == 130, (p.returncode, p.stderr)
+    assert p.stderr.strip() == "qcar_sym: interrupted" and p.stdout == ""
 
 
 # --- row 11: one rule for the case of names ------------------------------------------------
@@ -442,3 +490,151 @@ def test_row15_optimise_json_has_the_analyse_names_and_keeps_the_old(capsys):
     car = O.Problem().rms([res["x"][n] for n in PARAMETERS])
     assert math.isclose(res["rms"]["body_acc_m_s2"], car["body_acc"])
     assert set(json.loads(js)["rms"]["exact"]) == {"body_acc_m_s2", "suspension_travel_m", "tyre_load_ratio"}
+
+
+# --- issue 21 ------------------------------------------------------------------------------
+# T1, T2: parameters too small for floating point (subnormal) are refused, naming the flag
+
+
+@pytest.mark.parametrize("cmd", [["analyse", "--json"], ["report"], ["simulate", "--road", "bump"]])
+@pytest.mark.parametrize("name", PARAMETERS)
+def test_issue21_T1_subnormal_parameter_flag_is_one_line_naming_the_flag(cmd, name, capsys):
+    from qcar_sym.models.symbols import info
+
+    allowed = f"0 or >= 1e-300 {info(name).unit}" if name == "cs" else f">= 1e-300 {info(name).unit}"
+    for value in ("5e-324", "2.2e-308", "1e-301"):
+        code, out, err = error_of([*cmd, f"--{name}", value], capsys)
+        one_line(code, out, err, f"argument --{name}: {name} = {float(value)!r} is out of range")
+        assert f"{name} must be {allowed}, finite" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (
+            ["analyse", "--param", "m1=5e-324"],
+            "--param: m1 = 5e-324 is out of range: m1 must be >= 1e-300 kg",
+        ),
+        (
+            ["analyse", "--json", "--param", "cs=1e-310"],
+            "--param: cs = 1e-310 is out of range: cs must be 0 or",
+        ),
+        (["analyse", "--model", "half", "--param", "ms=5e-324"], "--param: ms = 5e-324 is out of range"),
+        (["simulate", "--road", "bump", "--param", "k2=5e-324"], "--param: k2 = 5e-324 is out of range"),
+        (["analyse", "--ct", "5e-324"], "--ct: ct = 5e-324 is out of range: ct must be 0 or >= 1e-300"),
+    ],
+)
+def test_issue21_T2_subnormal_param_is_one_line_naming_the_flag(argv, message, capsys):
+    one_line(*error_of(argv, capsys), message)
+
+
+def test_issue21_T1_subnormal_in_a_params_file_and_the_python_api(tmp_path, capsys):
+    from qcar_sym import QuarterCar
+    from qcar_sym.models.params import check_arrays
+    from qcar_sym.models.vehicle import Vehicle, check_model_arrays
+
+    f = tmp_path / "car.json"
+    f.write_text('{"m1": 5e-324, "m2": 33, "cs": 1600, "k1": 9000, "k2": 200000}')
+    one_line(*error_of(["analyse", "--params", str(f)], capsys), "--params: m1 = 5e-324 is out of range")
+    one_line(
+        *error_of(["analyse", "--model", "quarter", "--params", str(f)], capsys),
+        "--params: m1 = 5e-324 is out of range",
+    )
+    with pytest.raises(InputError, match="m2 = 1e-320 is out of range: m2 must be >= 1e-300 kg"):
+        QuarterCar(m1=200, m2=1e-320, cs=1600, k1=9000, k2=2e5)
+    with pytest.raises(InputError, match="ms = 5e-324 is out of range"):
+        Vehicle.from_mapping("half", {"ms": 5e-324})
+    vals = dict(m1=[200.0, 5e-324], m2=33.0, cs=1600.0, k1=9000.0, k2=2e5)
+    with pytest.raises(InputError, match="m1 = 5e-324 is out of range"):
+        check_arrays(**vals)
+    with pytest.raises(InputError, match="m1 = 5e-324 is out of range"):
+        check_model_arrays("quarter", vals)
+    # the boundary and zero (where allowed) still pass
+    assert QuarterCar(m1=1e-300, m2=33, cs=0.0, k1=9000, k2=2e5).m1 == 1e-300
+    check_arrays(**{**vals, "m1": [200.0, 1e-300], "cs": [0.0, 1e-300]})
+
+
+def test_issue21_T1_the_out_of_range_message_survives_underflowing_ratios(capsys):
+    from qcar_sym import QuarterCar
+    from qcar_sym.cli.common import out_of_model_range
+
+    # m1 / 200 underflows to a subnormal: the decades are still computed (no math domain error)
+    err = out_of_model_range(QuarterCar(m1=1e-300, m2=1e-300, cs=1e-300, k1=1e-300, k2=1e-300), "x")
+    assert "k2 = 1e-300 N/m is outside the range" in str(err)
+
+
+# H2: file arguments are read without blocking: a FIFO, a device or a folder is refused at once
+
+
+@contextlib.contextmanager
+def _fifo(path):
+    """A FIFO without a writer at ``path``.  Guard (not a timing assert): should a command
+    block in opening it, a writer opens and closes it after 20 s, so the read ends (empty
+    content, a different message) and the test fails instead of hanging."""
+    os.mkfifo(path)
+    done = threading.Event()
+
+    def unblock():
+        if not done.wait(20.0):
+            try:
+                os.close(os.open(path, os.O_WRONLY | os.O_NONBLOCK))
+            except OSError:
+                pass
+
+    t = threading.Thread(target=unblock, daemon=True)
+    t.start()
+    try:
+        yield path
+    finally:
+        done.set()
+        t.join()
+
+
+@pytest.mark.parametrize(
+    "cmd",
+    [
+        ["analyse", "--json"],
+        ["report"],
+        ["simulate", "--road", "bump"],
+        ["analyse", "--model", "half"],
+        ["simulate", "--road", "bump", "--model", "quarter"],
+        ["optimise", "--method", "sqp", "--model", "quarter", "--vary", "cs=500:3000"],
+    ],
+)
+def test_issue21_H2_a_fifo_device_or_folder_as_params_is_refused_at_once(cmd, tmp_path, capsys):
+    with _fifo(tmp_path / "car.json") as fifo:
+        one_line(
+            *error_of([*cmd, "--params", str(fifo)], capsys),
+            f"--params: cannot read parameter file {fifo.as_posix()}: it is a FIFO (named pipe), not a regular file",
+        )
+    one_line(*error_of([*cmd, "--params", str(tmp_path)], capsys), "it is a directory, not a regular file")
+    if os.path.exists("/dev/zero"):
+        one_line(*error_of([*cmd, "--params", "/dev/zero"], capsys), "--params: cannot read parameter file")
+
+
+def test_issue21_H2_a_fifo_among_the_notebooks_is_refused_before_any_runs(tmp_path, capsys):
+    nb = tmp_path / "nb"
+    nb.mkdir()
+    with _fifo(nb / "00-overview.ipynb") as fifo:
+        code, out, err = error_of(
+            ["book", "--stored", "--notebooks", str(nb), "--out", str(tmp_path / "o")], capsys
+        )
+        one_line(code, out, err, f"--notebooks: cannot read {fifo.as_posix()}: it is a FIFO")
+    assert not (tmp_path / "o").exists()
+
+
+def test_issue21_H2_read_regular_is_the_one_reader(tmp_path):
+    from qcar_sym.io import FileTooLarge, NotRegularFile, read_regular
+
+    f = tmp_path / "a.json"
+    f.write_bytes(b"12345")
+    assert read_regular(f, 5) == b"12345"
+    with pytest.raises(FileTooLarge):
+        read_regular(f, 4)
+    link = tmp_path / "link.json"
+    link.symlink_to(f)
+    assert read_regular(link, 5) == b"12345"
+    with pytest.raises(NotRegularFile, match="symbolic link"):
+        read_regular(link, 5, follow_symlinks=False)
+    with _fifo(tmp_path / "p") as fifo, pytest.raises(NotRegularFile, match="FIFO"):
+        read_regular(fifo, 5)

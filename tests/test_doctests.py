@@ -6,7 +6,9 @@ import importlib
 import pytest
 
 
-@pytest.mark.parametrize("name", ["qcar_sym.formula.parser", "qcar_sym.check.engine"])
+@pytest.mark.parametrize(
+    "name", ["qcar_sym.formula.parser", "qcar_sym.check.engine", "qcar_sym.formula.sym_json"]
+)
 def test_docstring_examples_run(name):
     mod = importlib.import_module(name)
     result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)

@@ -10,11 +10,19 @@ from pathlib import Path
 
 import numpy as np
 
-from qcar_sym.errors import InputError
+from qcar_sym.errors import SMALLEST, InputError, too_small_text
 
 from .symbols import PARAMETERS, info
 
-__all__ = ["MAX_FILE_BYTES", "QuarterCar", "check_arrays", "check_parameter", "range_text"]
+__all__ = [
+    "MAX_FILE_BYTES",
+    "SMALLEST",
+    "QuarterCar",
+    "check_arrays",
+    "check_parameter",
+    "range_text",
+    "too_small_text",
+]
 
 #: Largest parameter file read [bytes] (a JSON object of five numbers is far smaller).
 MAX_FILE_BYTES = 1_000_000
@@ -69,6 +77,8 @@ def _check_scalar(name: str, value) -> float:
     if not ok:
         why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
         raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
+    if x != 0 and abs(x) < SMALLEST:
+        raise InputError(too_small_text(name, x, info(name).unit, inclusive))
     return x
 
 
@@ -87,6 +97,9 @@ def check_arrays(**arrays) -> tuple[np.ndarray, ...]:
         if np.any(bad):
             first = float(a[bad].flat[0])
             raise InputError(f"{name} = {first!r} is out of range: {name} must be {_range_text(name)}")
+        tiny = (a < SMALLEST) & (a != 0) if inclusive else (a < SMALLEST)
+        if np.any(tiny):
+            raise InputError(too_small_text(name, float(a[tiny].flat[0]), info(name).unit, inclusive))
         out.append(a)
     extra = set(arrays) - set(PARAMETERS)
     if extra:
@@ -152,16 +165,16 @@ class QuarterCar:
         """
         if str(path) == "":
             raise InputError("parameter file name is empty: give the path of a JSON file")
+        from qcar_sym.io import FileTooLarge, read_regular
+
         p = Path(path)
         try:
-            with open(p, "rb") as fh:
-                raw = fh.read(MAX_FILE_BYTES + 1)
-            if len(raw) > MAX_FILE_BYTES:
-                raise InputError(
-                    f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
-                    f"(a JSON object {_EXPECTED})"
-                )
-            text = raw.decode("utf-8")
+            text = read_regular(p, MAX_FILE_BYTES).decode("utf-8")  # a FIFO or device: refused
+        except FileTooLarge:
+            raise InputError(
+                f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
+                f"(a JSON object {_EXPECTED})"
+            ) from None
         except OSError as exc:
             raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
         except UnicodeDecodeError:

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from qcar_sym.errors import InputError
+from qcar_sym.errors import SMALLEST, InputError, too_small_text
+from qcar_sym.io import FileTooLarge, read_regular
 from qcar_sym.models import get as get_model
 from qcar_sym.models.base import Model
 
@@ -42,12 +43,11 @@ def _read_json(path: str | Path, expected: str):
     if str(path) == "":
         raise InputError("parameter file name is empty")
     try:
-        with p.open("rb") as fh:
-            raw = fh.read(MAX_PARAMS_BYTES + 1)
+        raw = read_regular(p, MAX_PARAMS_BYTES)  # a FIFO, device or directory: refused unread
+    except FileTooLarge:
+        raise InputError(f"parameter file {p.as_posix()} is larger than {MAX_PARAMS_BYTES} bytes") from None
     except OSError as exc:
         raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
-    if len(raw) > MAX_PARAMS_BYTES:
-        raise InputError(f"parameter file {p.as_posix()} is larger than {MAX_PARAMS_BYTES} bytes")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
@@ -150,5 +150,9 @@ def check_model_arrays(model, arrays: Mapping) -> tuple[np.ndarray, ...]:
         if np.any(bad):
             first = float(a[bad].flat[0])
             raise InputError(f"{p.name} = {first!r} is out of range: {p.name} must be {p.range_text()}")
+        tiny = (np.abs(a) < SMALLEST) & (a != 0)
+        if np.any(tiny):
+            first = float(a[tiny].flat[0])
+            raise InputError(too_small_text(p.name, first, p.unit, p.zero_allowed or p.minimum < 0))
         out.append(a)
     return tuple(out)
