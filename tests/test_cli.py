@@ -196,7 +196,9 @@ def test_malformed_params_file(tmp_path, capsys, content, message, cmd):
 
 def test_params_file_missing_or_a_folder(tmp_path, capsys):
     _assert_one_line(*error_of(["report", "--params", str(tmp_path / "no.json")], capsys), "cannot read")
-    _assert_one_line(*error_of(["report", "--params", str(tmp_path)], capsys), "it is a directory, not a regular file")
+    _assert_one_line(
+        *error_of(["report", "--params", str(tmp_path)], capsys), "it is a directory, not a regular file"
+    )
 
 
 @pytest.mark.parametrize(

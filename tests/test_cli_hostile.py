@@ -638,3 +638,33 @@ def test_issue21_H2_read_regular_is_the_one_reader(tmp_path):
         read_regular(link, 5, follow_symlinks=False)
     with _fifo(tmp_path / "p") as fifo, pytest.raises(NotRegularFile, match="FIFO"):
         read_regular(fifo, 5)
+
+
+# ------------------------------------------------ issue 21 S3: road intensities below what floats resolve
+
+
+@pytest.mark.parametrize("flag", ["--road-coefficient", "--speed"])
+@pytest.mark.parametrize("value", ["1e-320", "5e-324", "1e-301"])
+def test_issue21_S3_a_road_below_what_floating_point_resolves_is_one_line(flag, value, capsys):
+    code, _, err = error_of(["analyse", "--json", flag, value], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"argument {flag}:" in err and ">= 1e-300" in err
+
+
+def test_issue21_S3_the_smallest_accepted_road_still_scales_as_sqrt_r(capsys):
+    def rms(r):
+        code, out, _ = error_of(["analyse", "--json", "--road-coefficient", repr(r)], capsys)
+        assert code == 0
+        return json.loads(out)["rms"]["exact"]
+
+    big, small = rms(6.5e-6), rms(1e-300)
+    for k, v in big.items():  # variances are linear in q = pi R V: RMS scales as sqrt(R)
+        assert small[k] == pytest.approx(v * math.sqrt(1e-300 / 6.5e-6), rel=1e-12), k
+
+
+def test_issue21_S3_the_road_api_refuses_subnormal_intensities():
+    from qcar_sym.road import psd
+
+    with pytest.raises(InputError, match=r"R must be >= 1e-300"):
+        psd.gq_from_coefficient(1e-320)
+    with pytest.raises(InputError, match=r"gq_n0 = 5e-324 is out of range"):
+        psd.velocity_intensity(5e-324, 20.0)

@@ -10,7 +10,7 @@ import sys
 from qcar_sym.models.params import QuarterCar, check_parameter, range_text
 from qcar_sym.models.symbols import PARAMETERS, info
 
-from ..errors import InputError
+from ..errors import SMALLEST, InputError, too_small_text
 
 __all__ = [
     "MAX_SEED",
@@ -101,12 +101,15 @@ def finite_float(text: str) -> float:
 
 
 def positive(name: str, unit: str):
-    """argparse type factory: a float > 0 and finite; the error names ``name`` and the range."""
+    """argparse type factory: a float > 0 (at least :data:`~qcar_sym.errors.SMALLEST`, below
+    which floating point loses the digits) and finite; the error names ``name`` and the range."""
 
     def parse(text: str) -> float:
         v = _float(text)
         if not (math.isfinite(v) and v > 0):
             raise argparse.ArgumentTypeError(f"{name} = {v!r} is out of range: must be > 0 {unit}, finite")
+        if v < SMALLEST:
+            raise argparse.ArgumentTypeError(too_small_text(name, v, unit, zero_allowed=False))
         return v
 
     parse.__name__ = "float"

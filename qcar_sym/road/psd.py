@@ -34,7 +34,7 @@ import math
 
 import numpy as np
 
-from qcar_sym.errors import InputError
+from qcar_sym.errors import SMALLEST, InputError, too_small_text
 
 __all__ = [
     "ISO8608_BAND",
@@ -59,7 +59,6 @@ W = 2.0
 ISO8608_GQ_N0: dict[str, float] = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}
 #: ISO 8608 spatial-frequency band of the classification [cycles/m].
 ISO8608_BAND = (0.011, 2.83)
-#: Sec. 11: the paper's irregularity coefficient R (prefactor pi R V) and speed [m/s].
 
 
 def _positive(name: str, value, unit: str) -> float:
@@ -69,6 +68,8 @@ def _positive(name: str, value, unit: str) -> float:
         raise InputError(f"{name} must be a number > 0 {unit}, got {value!r}") from None
     if not (math.isfinite(x) and x > 0):
         raise InputError(f"{name} = {x!r} is out of range: {name} must be > 0 {unit}, finite")
+    if x < SMALLEST:  # a variance in q would lose its digits or round to 0
+        raise InputError(too_small_text(name, x, unit, zero_allowed=False))
     return x
 
 
