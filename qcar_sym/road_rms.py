@@ -269,15 +269,9 @@ def _variance_block(m, mats, rows, vals, groups, speed, g) -> np.ndarray:
             for b in range(a + 1, len(idx)):
                 d = tau[:, b] - tau[:, a]  # may be negative for some designs: use the transpose
                 e = E[a, b] = np.exp(lam * np.abs(d)[:, None])
-                fwd = d >= 0
-                if fwd.all():
-                    u, v = bt[a], bt[b]
-                elif not fwd.any():
-                    u, v = bt[b], bt[a]
-                else:
-                    u, v = np.where(fwd[:, None], bt[a], bt[b]), np.where(fwd[:, None], bt[b], bt[a])
-                u = 2 * e * u
-                P += u[:, :, None] * v[:, None, :]
+                fwd = (d >= 0)[:, None]
+                u = 2 * e * np.where(fwd, bt[a], bt[b])
+                P += u[:, :, None] * np.where(fwd, bt[b], bt[a])[:, None, :]
         P *= D
         var -= _re_sum(ct @ P, ct)
         er = Er[:, :, idx]
@@ -291,9 +285,7 @@ def _variance_block(m, mats, rows, vals, groups, speed, g) -> np.ndarray:
                     pos = tau[:, b] - tau[:, a] > 0
                     if a == b or not np.any(pos):
                         continue
-                    f = (E[min(a, b), max(a, b)] - 1) / lam
-                    if not pos.all():
-                        f[~pos] = 0
+                    f = np.where(pos[:, None], (E[min(a, b), max(a, b)] - 1) / lam, 0)
                     F += bt[a] * f
                 var -= 2 * er[:, :, b] * _re_sum(ct, F[:, None, :])
                 var += er[:, :, b] * np.einsum("noj,nj->no", er, np.minimum(tau[:, [b]], tau))

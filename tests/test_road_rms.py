@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from qcar_sym import models
 from qcar_sym import rms as QR
 from qcar_sym import road_rms as RR
+from qcar_sym.kernels import model as KM
 from qcar_sym.params import QuarterCar
 from qcar_sym.vehicle import Vehicle
 
@@ -69,6 +70,22 @@ def test_batch_equals_single_designs(model):
         single = RR.rms(v, Q, 20.0)
         for o, k in enumerate(m.rms_outputs):
             assert batch[i, o] == pytest.approx(single[k].value, rel=1e-8, abs=1e-7 * batch[i].max()), k
+
+
+@pytest.mark.parametrize(("model", "tracks"), [("half", "independent"), ("full", "correlated")])
+def test_batch_contacts_in_either_order_give_the_same_variance(model, tracks):
+    # the models list the front contacts first (every delay difference >= 0); reversed,
+    # every pair takes the transposed route
+    m = models.get(model)
+    rng = np.random.default_rng(4)
+    vals = [p.default * rng.uniform(0.7, 1.3, 7) if p.default > 0 else np.zeros(7) for p in m.parameters]
+    groups = RR.contact_groups(
+        m, {p: float(v[0]) for p, v in zip(m.parameter_names, vals, strict=True)}, 20.0, tracks
+    )
+    args = (m, KM.matrices(m), KM.output_rows(m, m.rms_outputs), vals)
+    ahead = RR._variance_block(*args, groups, 20.0, QR.GRAVITY)
+    behind = RR._variance_block(*args, [(i[::-1], t[::-1]) for i, t in groups], 20.0, QR.GRAVITY)
+    np.testing.assert_allclose(behind, ahead, rtol=1e-12, atol=1e-12 * ahead.max())
 
 
 def test_tyre_damping_makes_tyre_load_infinite_and_keeps_body_and_travel_finite():
