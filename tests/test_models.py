@@ -177,6 +177,23 @@ def test_road_transfer_functions_symbolic_and_numeric_routes_agree():
             np.testing.assert_allclose(h2, h1, rtol=1e-6, atol=1e-9 * np.abs(h1).max())
 
 
+def test_numeric_transfer_functions_are_scipy_signal_ss2tf_to_the_bit():
+    # the numeric route copies ss2tf's operations (so that analyse need not import scipy.signal)
+    from scipy.signal import ss2tf
+
+    from qcar_sym import lti
+
+    lm = linear_model(Vehicle.default("full").replace(ms=1234.5, ctf=250.0))
+    A, Bu, Bw, _ = lm.state_space
+    for out in ("zs", "phi", "zurr"):
+        om = lm.outputs((out,))
+        for B, Dm in ((Bu, om.Du), (Bw, om.Dw)):
+            for j in range(B.shape[1]):
+                num, den = ss2tf(A, B[:, [j]], om.Cx, Dm[:, [j]])
+                assert np.array_equal(den, np.poly(A))
+                assert np.array_equal(lti._ss2tf_num(A, B[:, [j]], om.Cx, Dm[:, [j]], np.poly(A)), num)
+
+
 def test_bus_example_poles_match_its_characteristic_polynomial():
     bus = Vehicle.from_mapping("quarter", BUS)
     lm = linear_model(bus)
