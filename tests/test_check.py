@@ -277,13 +277,13 @@ def test_quantity_dimensions_agree_with_rms_compare():
 
 
 def test_another_model_plugs_in():
-    """A 1-DOF mass-spring-damper as a Model: quantities and check work unchanged."""
-    from qcar_sym.check.engine import QUARTER, Model
+    """A 1-DOF mass-spring-damper as a QuantitySource: quantities and check work unchanged."""
+    from qcar_sym.check.engine import QUARTER, QuantitySource
     from qcar_sym.formula.parser import FormulaError
 
     zk = signal("zk")
     eom = (m1 * zk.diff(t, 2) + cs * zk.diff(t) + k1 * zk - signal("fa"),)
-    one = Model(
+    one = QuantitySource(
         name="one-dof",
         description="1-DOF body on a spring and damper",
         parameters=("m1", "cs", "k1"),

@@ -7,7 +7,7 @@ whitelist parser of :mod:`qcar_sym.formula.parser` (nothing is evaluated), check
 term by term, decides exact equality with SymPy and evaluates both sides at seeded random
 physical parameter points.
 
-The quantity table is a function of a small :class:`Model` object, so another model
+The quantity table is a function of a small :class:`QuantitySource` object, so another model
 plugs in by building one; :data:`QUARTER` is the 2-DOF quarter car of
 :mod:`qcar_sym.derivation`.
 
@@ -48,7 +48,7 @@ __all__ = [
     "QUARTER",
     "TIME_LIMIT",
     "FormulaError",
-    "Model",
+    "QuantitySource",
     "Quantity",
     "check",
     "get_model",
@@ -75,8 +75,13 @@ KINDS = {
 
 
 @dataclass(frozen=True, eq=False)
-class Model:
-    """What :func:`quantities` needs to know about a model.
+class QuantitySource:
+    """A model as the check engine sees it: where :func:`quantities` takes its quantities from.
+
+    The derivation's quantities (equations of motion, M, C, K, transfer functions, output
+    definitions, variances) and the names a formula may use with their dimensions and
+    sampling ranges.  Not a :class:`qcar_sym.models.base.Model` (a model of the registry):
+    :func:`from_registry` builds the source of one.
 
     Parameters and road symbols are positive and sampled log-uniformly in ``ranges``;
     coordinates and inputs are signals of time (written ``zk``, ``zk_d``, ``zk_dd`` in a
@@ -147,7 +152,7 @@ def _pi_rv() -> dict:
 
 
 #: The 2-DOF quarter car of :mod:`qcar_sym.derivation` (Tab. 1 symbols).
-QUARTER = Model(
+QUARTER = QuantitySource(
     name="quarter",
     description="2-DOF quarter car (paper eq. 1-25 and sec. 10; qcar_sym.derivation)",
     parameters=PARAMETERS,
@@ -202,8 +207,8 @@ def unit_dimension(unit: str) -> tuple[int, int, int]:
     return tuple(total)
 
 
-def from_registry(name: str) -> Model:
-    """A :class:`Model` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
+def from_registry(name: str) -> QuantitySource:
+    """A :class:`QuantitySource` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
 
     Its quantities are the transfer functions, equation-of-motion rows and M, C, K entries
     of :mod:`qcar_sym.derivation.model` (no RMS variances: those are in closed form for
@@ -236,7 +241,7 @@ def from_registry(name: str) -> Model:
     }
     ranges["g"] = (9.78, 9.83)
     X = DM.matrices(m)
-    return Model(
+    return QuantitySource(
         name=m.name,
         description=f"{m.title} (qcar_sym.models.{m.name}; qcar_sym.derivation.model)",
         parameters=m.parameter_names,
@@ -268,10 +273,10 @@ def model_names() -> tuple[str, ...]:
 
 #: The models ``check --model`` accepts, built on first use (``quarter`` is the paper's
 #: 5-parameter car with its RMS variances; the others come from :mod:`qcar_sym.models`).
-MODELS: dict[str, Model] = {QUARTER.name: QUARTER}
+MODELS: dict[str, QuantitySource] = {QUARTER.name: QUARTER}
 
 
-def get_model(name: str) -> Model:
+def get_model(name: str) -> QuantitySource:
     """The model of a name (the ``--model`` of ``check``).
 
     Parameters
@@ -281,7 +286,7 @@ def get_model(name: str) -> Model:
 
     Returns
     -------
-    Model
+    QuantitySource
 
     Raises
     ------
@@ -364,7 +369,7 @@ def _to_symbols(expr: sp.Expr) -> sp.Expr:
     return expr.xreplace(fs)
 
 
-def _residual_text(expr: sp.Expr, model: Model) -> str:
+def _residual_text(expr: sp.Expr, model: QuantitySource) -> str:
     """A residual grouped by signal order: accelerations, velocities, positions, inputs."""
     groups = [[_deriv_name(c, k) for c in model.coordinates] for k in (2, 1, 0)]
     groups.append(list(model.inputs))
@@ -381,7 +386,7 @@ def _residual_text(expr: sp.Expr, model: Model) -> str:
     return " + ".join(parts).replace("+ -", "- ")
 
 
-def name_table(model: Model = QUARTER) -> dict[str, Name]:
+def name_table(model: QuantitySource = QUARTER) -> dict[str, Name]:
     """Every name a formula of the model may use, with its symbol and dimension (derives nothing).
 
     Parameters, road symbols and ``s``; each coordinate with its derivatives ``_d`` and
@@ -389,7 +394,7 @@ def name_table(model: Model = QUARTER) -> dict[str, Name]:
 
     Parameters
     ----------
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
 
     Returns
@@ -423,12 +428,12 @@ def _subset(table: Mapping[str, Name], names) -> dict[str, Name]:
     return {n: table[n] for n in names}
 
 
-def quantities(model: Model = QUARTER) -> dict[str, Quantity]:
+def quantities(model: QuantitySource = QUARTER) -> dict[str, Quantity]:
     """Every quantity of a model a formula can be checked against, by key.
 
     Parameters
     ----------
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
 
     Returns
@@ -449,7 +454,7 @@ def quantities(model: Model = QUARTER) -> dict[str, Quantity]:
 
 
 @cache
-def _quantities(model: Model) -> dict[str, Quantity]:
+def _quantities(model: QuantitySource) -> dict[str, Quantity]:
     names = name_table(model)
     dims = {n: _dim(d) for n, d in model.dimensions.items()}
     dims.update({n: v.dimension for n, v in names.items()})
@@ -528,7 +533,7 @@ def _quantities(model: Model) -> dict[str, Quantity]:
     return out
 
 
-def list_quantities(model: Model = QUARTER) -> list[dict]:
+def list_quantities(model: QuantitySource = QUARTER) -> list[dict]:
     """The rows of ``check --list``: key, kind, meaning, dimension, names, convention.
 
     Examples
@@ -632,7 +637,7 @@ def _symbolic(user: sp.Expr, ref: sp.Expr) -> dict:
     return result
 
 
-def _sample(symbols: list[sp.Symbol], model: Model, rng: np.random.Generator) -> dict:
+def _sample(symbols: list[sp.Symbol], model: QuantitySource, rng: np.random.Generator) -> dict:
     vals = {}
     for x in symbols:
         name = x.name
@@ -647,7 +652,7 @@ def _sample(symbols: list[sp.Symbol], model: Model, rng: np.random.Generator) ->
     return vals
 
 
-def _numeric(user: sp.Expr, ref: sp.Expr, model: Model, points: int, seed: int) -> float | None:
+def _numeric(user: sp.Expr, ref: sp.Expr, model: QuantitySource, points: int, seed: int) -> float | None:
     """Max relative difference |u - r| / max(|u|, |r|) at seeded random points (30 digits)."""
     rng = np.random.default_rng(seed)
     symbols = sorted(user.free_symbols | ref.free_symbols, key=lambda x: x.name)
@@ -673,7 +678,7 @@ def _json_number(x: sp.Expr):
 def check(
     key: str,
     text: str,
-    model: Model = QUARTER,
+    model: QuantitySource = QUARTER,
     *,
     points: int = DEFAULT_POINTS,
     seed: int = DEFAULT_SEED,
@@ -687,7 +692,7 @@ def check(
         A key of :func:`quantities`, e.g. ``"zk/zr"``, ``"eom.zk"``, ``"M[1,1]"``.
     text : str
         The formula (Python syntax, parsed by :func:`qcar_sym.formula.parser.parse`).
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
     points, seed : int
         Random physical parameter points of the numeric check and the seed of
