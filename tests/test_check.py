@@ -25,7 +25,6 @@ from qcar_sym.cli import main
 from qcar_sym.derivation import transfer_function
 from qcar_sym.models.symbols import s, signal, sym, t
 from qcar_sym.paper import printed as paper
-from qcar_sym.paper.rms_compare import rational_dimension
 
 
 def _lazy(module, name):
@@ -269,11 +268,22 @@ def test_every_reference_checks_equal_against_itself_and_is_consistent():
         assert r["equal"] is True and r["dimensionally_consistent"] is True, key
 
 
-def test_quantity_dimensions_agree_with_rms_compare():
+def _rational_dimension(expr):
+    """Dimension of num/den from the monomials of the expanded numerator and denominator."""
+    from qcar_sym.formula.dimensions import term_dimensions
+
+    num, den = sp.fraction(sp.together(expr))
+    (d_num,), (d_den,) = ({d for _, d in term_dimensions(part)} for part in (num, den))
+    return tuple(a - b for a, b in zip(d_num, d_den, strict=True))
+
+
+def test_quantity_dimensions_agree_term_by_term():
+    """The quantity table's dimensions (output over input, from the outputs' definitions)
+    against those of the reference's expanded numerator and denominator, monomial by monomial."""
     for key, q in quantities().items():
         ref = q.reference()
         if q.kind in ("transfer_function", "variance", "matrix_entry") and ref != 0:
-            assert rational_dimension(ref) == q.dimension, key
+            assert _rational_dimension(ref) == q.dimension, key
 
 
 def test_another_model_plugs_in():

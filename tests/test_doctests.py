@@ -1,4 +1,5 @@
-"""The Examples sections of the check engine's docstrings run (pytest collects no doctests)."""
+"""The Examples sections of the dimension engine, the parser and the check engine run
+(pytest collects no doctests)."""
 
 import doctest
 import importlib
@@ -6,7 +7,9 @@ import importlib
 import pytest
 
 
-@pytest.mark.parametrize("name", ["qcar_sym.formula.parser", "qcar_sym.check.engine"])
+@pytest.mark.parametrize(
+    "name", ["qcar_sym.formula.dimensions", "qcar_sym.formula.parser", "qcar_sym.check.engine"]
+)
 def test_docstring_examples_run(name):
     mod = importlib.import_module(name)
     result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)

@@ -14,11 +14,11 @@ from qcar_sym import QuarterCar
 from qcar_sym.analysis import linear
 from qcar_sym.analysis import rms as R
 from qcar_sym.derivation import rms as DR
-from qcar_sym.formula.dimensions import is_homogeneous
+from qcar_sym.formula.dimensions import dimension, is_homogeneous
 from qcar_sym.kernels.rms import rms_and_gradient
 from qcar_sym.models.symbols import parameter_symbols
 from qcar_sym.paper import printed_rms as paper_rms
-from qcar_sym.paper.rms_compare import compare, rational_dimension
+from qcar_sym.paper.rms_compare import compare
 from qcar_sym.road import psd as road
 
 m1, m2, cs, k1, k2 = parameter_symbols()
@@ -168,15 +168,15 @@ def test_paper_eq29_31_term_by_term():
 def test_dimensions_of_printed_and_exact_formulas():
     extra = {"q": (0, 2, -1)}
     assert not is_homogeneous(paper_rms.bracket(29))  # s^-2 + s^-3
-    assert {rational_dimension(t) for t in sp.Add.make_args(paper_rms.bracket(30))} == {(0, 0, 0)}  # exact: s
-    assert {rational_dimension(t) for t in sp.Add.make_args(paper_rms.bracket(31))} == {(0, 0, -3)}
+    assert {dimension(t) for t in sp.Add.make_args(paper_rms.bracket(30))} == {(0, 0, 0)}  # exact: s
+    assert {dimension(t) for t in sp.Add.make_args(paper_rms.bracket(31))} == {(0, 0, -3)}
     expected = {"body_acc": (0, 2, -4), "suspension_travel": (0, 2, 0), "tyre_load_ratio": (0, 0, 0)}
     for name in DR.RMS_OUTPUTS:
-        assert rational_dimension(DR.variance(name), extra) == expected[name]
+        assert dimension(DR.variance(name), extra) == expected[name]
     # with R in m^3 (as printed) pi R V [s^-3] is m^4 s^-4, not the variance m^2 s^-4 of an acceleration
     as_printed = {"R": (0, 3, 0)}
-    assert rational_dimension(paper_rms.R * paper_rms.V * cs / m1, as_printed) == (0, 4, -2)
-    assert rational_dimension(paper_rms.R * paper_rms.V * cs / m1) == (0, 2, -2)  # R in m (table)
+    assert dimension(paper_rms.R * paper_rms.V * cs / m1, as_printed) == (0, 4, -2)
+    assert dimension(paper_rms.R * paper_rms.V * cs / m1) == (0, 2, -2)  # R in m (table)
     for name in DR.RMS_OUTPUTS:
         rows = compare(name)
         assert not all(r["in_other"] for r in rows if r["side"] == "exact")  # each has a wrong term

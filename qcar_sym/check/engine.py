@@ -25,7 +25,6 @@ import threading
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import cache
 
 import numpy as np
@@ -34,7 +33,15 @@ import sympy as sp
 from qcar_sym import derivation as D
 from qcar_sym.derivation import rms as DR
 from qcar_sym.errors import InputError
-from qcar_sym.formula.dimensions import DIMENSIONS, Dim, format_dimension
+from qcar_sym.formula.dimensions import (
+    DIMENSIONS,
+    Dim,
+    dim,
+    dimension,
+    format_dimension,
+    plus,
+    unit_dimension,
+)
 from qcar_sym.formula.parser import FormulaError, Name, check_dimensions, parse
 from qcar_sym.models.symbols import PARAMETERS, info, sym
 
@@ -185,27 +192,6 @@ QUARTER = QuantitySource(
     identities=_pi_rv,
 )
 
-_UNITS = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "N": (1, 1, -2), "rad": (0, 0, 0), "1": (0, 0, 0)}
-
-
-def unit_dimension(unit: str) -> tuple[int, int, int]:
-    """(kg, m, s) exponents of a unit of the model tables: ``"N s/m"``, ``"kg m^2"``, ``"m/s^2"``.
-
-    Examples
-    --------
-    >>> unit_dimension("N s/m"), unit_dimension("kg m^2"), unit_dimension("rad/s^2")
-    ((1, 0, -1), (1, 2, 0), (0, 0, -2))
-    """
-    total = [0, 0, 0]
-    num, _, den = unit.partition("/")
-    for sign, part in ((1, num), (-1, den)):
-        for factor in part.split():
-            base, _, power = factor.partition("^")
-            vec = _UNITS[base]
-            k = sign * int(power or 1)
-            total = [t + k * v for t, v in zip(total, vec, strict=True)]
-    return tuple(total)
-
 
 def from_registry(name: str) -> QuantitySource:
     """A :class:`QuantitySource` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
@@ -314,47 +300,8 @@ def get_model(name: str) -> QuantitySource:
 # ---------------------------------------------------------------- the quantity table
 
 
-def _dim(t) -> Dim:
-    return tuple(Fraction(x) for x in t)
-
-
-def _plus(a: Dim, b: Dim, k=1) -> Dim:
-    return tuple(x + k * y for x, y in zip(a, b, strict=True))
-
-
-_ZERO: Dim = (Fraction(0),) * 3
-
-
 def _deriv_name(name: str, order: int) -> str:
     return name + ("_" + "d" * order if order else "")
-
-
-def _expr_dimension(expr: sp.Expr, table: Mapping[str, Dim]) -> Dim:
-    """Dimension of a SymPy expression of the model (signals, derivatives); sums must agree."""
-    time = _dim(table["t"])
-    if expr.is_number:
-        return _ZERO
-    if isinstance(expr, sp.Symbol):
-        return table[expr.name]
-    if isinstance(expr, sp.Derivative):
-        order = sum(n for _, n in expr.variable_count)
-        return _plus(_expr_dimension(expr.expr, table), time, -order)
-    if isinstance(expr, sp.core.function.AppliedUndef):
-        return table[expr.func.__name__]
-    if isinstance(expr, sp.Add):
-        dims = {_expr_dimension(a, table) for a in expr.args}
-        if len(dims) != 1:
-            raise AssertionError(f"the model's {expr} is not dimensionally homogeneous")
-        return dims.pop()
-    if isinstance(expr, sp.Mul):
-        total = _ZERO
-        for a in expr.args:
-            total = _plus(total, _expr_dimension(a, table))
-        return total
-    if isinstance(expr, sp.Pow) and expr.exp.is_Rational:
-        base = _expr_dimension(expr.base, table)
-        return tuple(x * Fraction(int(expr.exp.p), int(expr.exp.q)) for x in base)
-    raise AssertionError(f"no dimension for {expr!r}")
 
 
 def _to_symbols(expr: sp.Expr) -> sp.Expr:
@@ -410,17 +357,17 @@ def name_table(model: QuantitySource = QUARTER) -> dict[str, Name]:
     """
     table = {}
     for n in (*model.parameters, *model.road, "s"):
-        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
-    time = _dim(model.dimensions["t"])
+        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+    time = dim(*model.dimensions["t"])
     for c in model.coordinates:
-        base = _dim(model.dimensions[c])
+        base = dim(*model.dimensions[c])
         for order, what in ((0, ""), (1, "velocity of "), (2, "acceleration of ")):
             n = _deriv_name(c, order)
-            table[n] = Name(model.sym(n), _plus(base, time, -order), what + model.meaning(c))
+            table[n] = Name(model.sym(n), plus(base, time, -order), what + model.meaning(c))
     for u in model.inputs:
-        table[u] = Name(model.sym(u), _dim(model.dimensions[u]), model.meaning(u))
+        table[u] = Name(model.sym(u), dim(*model.dimensions[u]), model.meaning(u))
     for n in model.extra_signals:
-        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
+        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
     return table
 
 
@@ -456,7 +403,7 @@ def quantities(model: QuantitySource = QUARTER) -> dict[str, Quantity]:
 @cache
 def _quantities(model: QuantitySource) -> dict[str, Quantity]:
     names = name_table(model)
-    dims = {n: _dim(d) for n, d in model.dimensions.items()}
+    dims = {n: dim(*d) for n, d in model.dimensions.items()}
     dims.update({n: v.dimension for n, v in names.items()})
     params = list(model.parameters)
     signals = [n for n in names if n not in (*model.parameters, *model.road, "s")]
@@ -471,13 +418,12 @@ def _quantities(model: QuantitySource) -> dict[str, Quantity]:
                 num, den = model.transfer_function(key)
                 return num.as_expr() / den.as_expr()
 
-            d_out = _expr_dimension(defs()[o], dims)
-            dim = _plus(d_out, dims[u], -1)
+            d_out = dimension(defs()[o], table=dims)
             out[key] = Quantity(
                 key,
                 "transfer_function",
                 f"{meaning} per {model.meaning(u)} [{model.unit(u)}]",
-                dim,
+                plus(d_out, dims[u], -1),
                 _subset(names, [*params, "s"]),
                 "Y(s)/U(s) at zero initial conditions, a rational function of s (num/den in any arrangement)",
                 cache(ref),
@@ -490,7 +436,7 @@ def _quantities(model: QuantitySource) -> dict[str, Quantity]:
     eom_dims = []
     for i, c in enumerate(model.coordinates):
         ref = eom[i]
-        d = _expr_dimension(ref(), dims)
+        d = dimension(ref(), table=dims)
         eom_dims.append(d)
         residual = _residual_text(ref(), model)
         out[f"eom.{c}"] = Quantity(
@@ -513,7 +459,7 @@ def _quantities(model: QuantitySource) -> dict[str, Quantity]:
                     key,
                     "matrix_entry",
                     f"{what} matrix, row {i + 1} ({ci}), column {j + 1} ({cj})",
-                    _plus(eom_dims[i], names[qj].dimension, -1),
+                    plus(eom_dims[i], names[qj].dimension, -1),
                     _subset(names, params),
                     f"coefficient of {qj} in eom.{ci}",
                     cache(lambda letter=letter, i=i, j=j: mats()[letter][i, j]),
@@ -525,7 +471,7 @@ def _quantities(model: QuantitySource) -> dict[str, Quantity]:
             key,
             "variance",
             model.variance_meanings[v],
-            _expr_dimension(fn(), dims),
+            dimension(fn(), table=dims),
             _subset(names, [*params, *model.road]),
             "stationary variance under white road velocity of intensity q [m^2/s]; write q or pi*R*V",
             cache(fn),

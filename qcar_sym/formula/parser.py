@@ -12,17 +12,16 @@ of the text, the nesting depth, the size of integer literals, each exponent (a c
 rational number ``p/q`` with ``|p|, q <= MAX_EXPONENT``), the product of nested
 exponents, and a bound on the polynomial degree of the result.
 
-:func:`check_dimensions` walks the same tree with the dimension of every name (SI base
-dimensions kg, m, s as in :mod:`qcar_sym.formula.dimensions`): every sum must add terms of one
-dimension, and the whole formula must have the dimension the caller expects.  The first
-offending additive term is named as the user typed it.
+:func:`check_dimensions` reads the same tree with the one dimension engine,
+:class:`qcar_sym.formula.dimensions.Walker` (SI base dimensions kg, m, s; the names carry
+theirs): every sum must add terms of one dimension, and the whole formula must have the
+dimension the caller expects.  The first offending additive term is named as the user typed it.
 """
 
 from __future__ import annotations
 
 import ast
 import math
-from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
@@ -31,7 +30,7 @@ import sympy as sp
 
 from qcar_sym.errors import InputError
 
-from .dimensions import Dim, format_dimension
+from .dimensions import ANY, ZERO, Dim, Walker, format_dimension
 
 __all__ = [
     "BUILTINS",
@@ -46,7 +45,6 @@ __all__ = [
     "FormulaError",
     "Name",
     "check_dimensions",
-    "dim",
     "parse",
 ]
 
@@ -65,35 +63,9 @@ MAX_DEGREE = 64
 #: Names every formula may use besides the caller's: the constant and the one function.
 BUILTINS = ("pi", "sqrt")
 
-_ZERO: Dim = (Fraction(0),) * 3
-#: The dimension of the number 0 (and of anything times 0): it fits every sum.
-_ANY = "any"
-
 
 class FormulaError(InputError):
     """A formula that is refused; the message is one line and says what to change."""
-
-
-def dim(kg=0, m=0, s=0) -> Dim:
-    """A dimension as a tuple of exponents of (kg, m, s).
-
-    Parameters
-    ----------
-    kg, m, s : int or Fraction
-        Exponents of the SI base units.
-
-    Returns
-    -------
-    Dim
-        A tuple of three fractions, as :mod:`qcar_sym.formula.dimensions` uses.
-
-    Examples
-    --------
-    >>> from qcar_sym.formula.dimensions import format_dimension
-    >>> format_dimension(dim(1, 1, -2))
-    'kg m s^-2'
-    """
-    return (Fraction(kg), Fraction(m), Fraction(s))
 
 
 @dataclass(frozen=True)
@@ -136,6 +108,7 @@ class DimensionReport:
         Examples
         --------
         >>> import sympy as sp
+        >>> from qcar_sym.formula.dimensions import dim
         >>> names = {"k": Name(sp.Symbol("k"), dim(1, 0, -2)), "m": Name(sp.Symbol("m"), dim(1))}
         >>> check_dimensions(parse("k + m", names)).message()
         'dimensionally inconsistent: term m has [kg] where [kg s^-2] is required'
@@ -359,6 +332,7 @@ def parse(text: str, names: Mapping[str, Name]) -> Formula:
     Examples
     --------
     >>> import sympy as sp
+    >>> from qcar_sym.formula.dimensions import dim
     >>> x = sp.Symbol("x")
     >>> names = {"x": Name(x, dim(0, 1, 0))}
     >>> parse("2*x**2 - x/4 + sqrt(pi)", names).expr == 2 * x**2 - x / 4 + sp.sqrt(sp.pi)
@@ -413,6 +387,12 @@ def _is_sum(node: ast.expr) -> bool:
     return isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add | ast.Sub)
 
 
+def _strip_signs(node: ast.expr) -> ast.expr:
+    while isinstance(node, ast.UnaryOp):
+        node = node.operand
+    return node
+
+
 def _terms(node: ast.expr) -> list[ast.expr]:
     """The additive terms of a node, in typed order, through nested sums and unary signs."""
     out, stack = [], [node]
@@ -425,12 +405,6 @@ def _terms(node: ast.expr) -> list[ast.expr]:
         else:
             out.append(n)
     return out
-
-
-def _strip_signs(node: ast.expr) -> ast.expr:
-    while isinstance(node, ast.UnaryOp):
-        node = node.operand
-    return node
 
 
 def _factors(node: ast.expr) -> list[tuple[ast.expr, int]]:
@@ -447,108 +421,26 @@ def _factors(node: ast.expr) -> list[tuple[ast.expr, int]]:
     return out
 
 
-def _scale(d: Dim, k: Fraction) -> Dim:
-    return tuple(k * x for x in d)
+def _split(names: Mapping[str, Name]):
+    """What a node of a checked tree is, for the dimension walker of :mod:`.dimensions`."""
 
-
-def _plus(a: Dim, b: Dim, k: int | Fraction = 1) -> Dim:
-    return tuple(x + k * y for x, y in zip(a, b, strict=True))
-
-
-class _Dimensions:
-    def __init__(self, formula: Formula):
-        self.formula = formula
-        self.memo: dict[int, Dim | None] = {}
-
-    def text(self, node: ast.expr) -> str:
-        seg = ast.get_source_segment(self.formula.text, node)
-        return " ".join((seg or ast.unparse(node)).split())
-
-    def free(self, node: ast.expr) -> Dim | None:
-        """Dimension of a node, or None when a sum inside it mixes dimensions."""
-        key = id(node)
-        if key not in self.memo:
-            self.memo[key] = self._free(node)
-        return self.memo[key]
-
-    def _free(self, node: ast.expr):
+    def split(node: ast.expr) -> tuple:
         if isinstance(node, ast.Constant):
-            return _ANY if node.value == 0 else _ZERO
+            return ("leaf", ANY if node.value == 0 else ZERO)
         if isinstance(node, ast.Name):
-            n = self.formula.names.get(node.id)
-            return _ZERO if n is None else n.dimension  # pi
+            n = names.get(node.id)
+            return ("leaf", ZERO if n is None else n.dimension)  # pi
+        if _is_sum(node) or (isinstance(node, ast.UnaryOp) and _is_sum(_strip_signs(node))):
+            return ("sum", _terms(node))
         if isinstance(node, ast.UnaryOp):
-            return self.free(node.operand)
+            return ("power", node.operand, Fraction(1))
         if isinstance(node, ast.Call):  # sqrt
-            d = self.free(node.args[0])
-            return d if d is None or d is _ANY else _scale(d, Fraction(1, 2))
+            return ("power", node.args[0], Fraction(1, 2))
         if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
-            d = self.free(node.left)
-            e = _exponent(node.right)
-            if d is None or d is _ANY:
-                return d
-            return _scale(d, e)
-        terms = _terms(node)
-        if len(terms) > 1:
-            dims = [self.free(t) for t in terms]
-            if any(d is None for d in dims):
-                return None
-            known = {d for d in dims if d is not _ANY}
-            if len(known) > 1:
-                return None
-            return known.pop() if known else _ANY
-        total = _ZERO
-        factors = _factors(node)
-        for f, _ in factors:  # a zero factor: zero has every dimension
-            if self.free(f) is _ANY:
-                return None if any(self.free(g) is None for g, _ in factors) else _ANY
-        for f, sign in factors:
-            d = self.free(f)
-            if d is None:
-                return None
-            total = _plus(total, d, sign)
-        return total
+            return ("power", node.left, _exponent(node.right))
+        return ("product", _factors(node))
 
-    def locate(self, node: ast.expr, expected: Dim | None):
-        """(term, its dimension, expected dimension) of the first offending term, or None."""
-        terms = _terms(node)
-        if len(terms) == 1:
-            return self._locate_in_term(node, expected)
-        if expected is None:  # an inner sum: the dimension most of its terms have
-            dims = [d for t in terms if (d := self.free(t)) is not None and d is not _ANY]
-            if dims:
-                counts = Counter(dims)
-                top = max(counts.values())
-                expected = next(d for d in dims if counts[d] == top)
-        for t in terms:
-            d = self.free(t)
-            if d is None:
-                return self._locate_in_term(t, expected)
-            if expected is not None and d is not _ANY and d != expected:
-                return t, d, expected
-        return None
-
-    def _locate_in_term(self, node: ast.expr, expected: Dim | None):
-        d = self.free(node)
-        if d is not None:
-            return None if expected is None or d is _ANY or d == expected else (node, d, expected)
-        if isinstance(node, ast.UnaryOp):
-            return self.locate(node.operand, expected)
-        if isinstance(node, ast.Call):
-            return self.locate(node.args[0], None if expected is None else _scale(expected, Fraction(2)))
-        if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
-            e = _exponent(node.right)
-            return self.locate(node.left, None if expected is None or e == 0 else _scale(expected, 1 / e))
-        factors = _factors(node)
-        bad = next(i for i, (f, _) in enumerate(factors) if self.free(f) is None)
-        others = [(self.free(f), sign) for i, (f, sign) in enumerate(factors) if i != bad]
-        target = None
-        if expected is not None and all(d is not None and d is not _ANY for d, _ in others):
-            rest = _ZERO
-            for d, sign in others:
-                rest = _plus(rest, d, sign)
-            target = _scale(_plus(expected, rest, -1), Fraction(factors[bad][1]))
-        return self.locate(factors[bad][0], target)
+    return split
 
 
 def check_dimensions(formula: Formula, expected: Dim | None = None) -> DimensionReport:
@@ -569,6 +461,7 @@ def check_dimensions(formula: Formula, expected: Dim | None = None) -> Dimension
     Examples
     --------
     >>> import sympy as sp
+    >>> from qcar_sym.formula.dimensions import dim, format_dimension
     >>> names = {"k": Name(sp.Symbol("k"), dim(1, 0, -2)), "c": Name(sp.Symbol("c"), dim(1, 0, -1)),
     ...          "s": Name(sp.Symbol("s"), dim(0, 0, -1))}
     >>> check_dimensions(parse("k + c*s", names), dim(1, 0, -2)).consistent
@@ -577,10 +470,11 @@ def check_dimensions(formula: Formula, expected: Dim | None = None) -> Dimension
     >>> r.consistent, r.term, format_dimension(r.term_dimension), format_dimension(r.expected_dimension)
     (False, 'k*c*s', 'kg^2 s^-4', 'kg s^-2')
     """
-    walker = _Dimensions(formula)
+    walker = Walker(_split(formula.names))
     found = walker.locate(formula.tree, expected)
     total = walker.free(formula.tree)
     if found is None:
-        return DimensionReport(True, expected if total is _ANY else total)
+        return DimensionReport(True, expected if total is ANY else total)
     term, d, e = found
-    return DimensionReport(False, total, walker.text(term), d, e)
+    seg = ast.get_source_segment(formula.text, term)
+    return DimensionReport(False, total, " ".join((seg or ast.unparse(term)).split()), d, e)

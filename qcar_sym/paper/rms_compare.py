@@ -1,7 +1,8 @@
 """Term-by-term comparison of the printed eq. 29-31 with the exact variances (sec. 10).
 
 Both sides are written per unit road-velocity intensity (the bracket multiplying
-``pi R V``), split into additive terms, and each term gets its dimension.  SymPy only.
+``pi R V``), split into additive terms, and each term gets its dimension
+(:func:`qcar_sym.formula.dimensions.dimension`, the one dimension engine).  SymPy only.
 """
 
 from __future__ import annotations
@@ -11,27 +12,16 @@ import sympy as sp
 from qcar_sym.derivation import rms as DR
 from qcar_sym.derivation.zero import is_zero
 from qcar_sym.diskcache import persistent
-from qcar_sym.formula.dimensions import Dim, format_dimension, is_homogeneous, term_dimensions
+from qcar_sym.formula.dimensions import dimension, format_dimension
 from qcar_sym.paper import printed_rms as paper_rms
 
-__all__ = ["EQUATION", "compare", "exact_bracket", "printed_over_exact", "rational_dimension"]
+__all__ = ["EQUATION", "compare", "exact_bracket", "printed_over_exact"]
 
 #: Files of this comparison (they join the disk-cache key of its results).
 _SOURCES = ("paper/rms_compare.py", "formula/dimensions.py")
 
 #: Paper equation of each RMS output.
 EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
-
-
-def rational_dimension(expr: sp.Expr, extra: dict | None = None) -> Dim:
-    """Dimension of a ratio of polynomials whose numerator and denominator are homogeneous."""
-    num, den = sp.fraction(sp.together(expr))
-    dims = []
-    for part in (sp.expand(num), sp.expand(den)):
-        if not is_homogeneous(part, extra):
-            raise ValueError(f"{part} is not dimensionally homogeneous")
-        dims.append(term_dimensions(part, extra)[0][1])
-    return tuple(a - b for a, b in zip(*dims, strict=True))
 
 
 def exact_bracket(name: str) -> sp.Expr:
@@ -65,7 +55,7 @@ def compare(name: str) -> list[dict]:
                 {
                     "side": side,
                     "term": term,
-                    "dimension": format_dimension(rational_dimension(term)),
+                    "dimension": format_dimension(dimension(term)),
                     "in_other": any(is_zero(term - o) for o in other),
                 }
             )

@@ -71,13 +71,13 @@ def _sec11_R():
 
 def _R_dimension():
     """Dimension R needs so that pi R V x (exact travel bracket, in s) is a variance in m^2."""
-    from ..rms_compare import exact_bracket, rational_dimension
+    from qcar_sym.formula.dimensions import dim, dimension, plus
 
-    bracket = rational_dimension(exact_bracket("suspension_travel"))  # s
+    from ..rms_compare import exact_bracket
+
+    bracket = dimension(exact_bracket("suspension_travel"))  # s
     # m^2 = [R] [V] [bracket] = [R] (m/s) s  ->  [R] = m
-    m2 = (0, 2, 0)
-    v = (0, 1, -1)
-    return tuple(a - b - c for a, b, c in zip(m2, v, bracket, strict=True))
+    return plus(plus(dim(m=2), dim(m=1, s=-1), -1), bracket, -1)
 
 
 def _formula(name, eq):
@@ -769,9 +769,9 @@ def _formula_reason(name: str, eq: int):
     """Reason for eq. 29-31 from the term-by-term comparison (terms, dimensions, ratio)."""
 
     def f(c) -> str:
-        from qcar_sym.formula.dimensions import format_dimension
+        from qcar_sym.formula.dimensions import dim, dimension, format_dimension, plus
 
-        from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact, rational_dimension
+        from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
         terms = compare(name)
         pap = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "paper" and not t["in_other"]]
@@ -783,8 +783,7 @@ def _formula_reason(name: str, eq: int):
         if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
             text += f" (printed / exact = {ratio})"
         if name == "tyre_load_ratio":
-            dim = rational_dimension(exact_bracket(name))
-            var = format_dimension(tuple(a + b for a, b in zip(dim, Q_DIMENSION, strict=True)))
+            var = format_dimension(plus(dimension(exact_bracket(name)), dim(*Q_DIMENSION)))
             text += f"; pi R V [...] has the dimension {var}, an acceleration squared: the ratio needs 1/g^2"
         return text + "."
 
