@@ -1,4 +1,4 @@
-"""The Examples sections of the dimension engine, the parser and the check engine run
+"""The Examples sections of the dimension engine, the parser, the check engine and the fuzzy sets run
 (pytest collects no doctests)."""
 
 import doctest
@@ -8,7 +8,13 @@ import pytest
 
 
 @pytest.mark.parametrize(
-    "name", ["qcar_sym.formula.dimensions", "qcar_sym.formula.parser", "qcar_sym.check.engine"]
+    "name",
+    [
+        "qcar_sym.formula.dimensions",
+        "qcar_sym.formula.parser",
+        "qcar_sym.check.engine",
+        "qcar_sym.control.flc.membership",
+    ],
 )
 def test_docstring_examples_run(name):
     mod = importlib.import_module(name)

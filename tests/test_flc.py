@@ -32,6 +32,31 @@ def test_trimf_matches_definition():
     np.testing.assert_allclose(sum(trimf(xs, *t) for t in tri), 1.0)  # Ruspini partition
 
 
+_TRIANGLES = [(-1.0, 0.0, 1.0), (-1.0, -1.0, 0.0), (0.0, 1.0, 1.0), (0.5, 0.5, 0.5), (-3.0, 0.2, 0.7)]
+
+
+@given(
+    st.sampled_from(_TRIANGLES), st.floats(-4, 4, allow_nan=False) | st.sampled_from([-1.0, 0.0, 0.5, 1.0])
+)
+def test_scalar_triangle_is_trimf_and_compiles_to_itself(t, x):
+    """One triangle: the scalar source equals trimf bit for bit, and numba's build of it too."""
+    from qcar_sym.control.flc.membership import trimf_scalar
+    from qcar_sym.simulation import _batch_numba
+
+    want = float(trimf(np.array([x]), *t)[0])
+    assert trimf_scalar(x, *t) == want
+    assert _batch_numba._tri1.py_func is trimf_scalar
+    assert _batch_numba._tri1(x, *t) == want
+
+
+def test_batch_memberships_are_trimf():
+    """The batch path's fewer-pass memberships equal trimf bit for bit on saturated inputs."""
+    for var in (*C.inputs, C.output, *FuzzyController(input_width=0.8).inputs):
+        x = np.concatenate([np.linspace(var.lo, var.hi, 1001), np.ravel(var.triangles)])
+        got = var.saturated_memberships(var.saturate(x))
+        assert np.array_equal(got, np.stack([trimf(x, *t) for t in var.triangles]))
+
+
 @given(finite, finite, finite)
 def test_output_within_universe_and_odd(a, v, d):
     f = C.infer(a, v, d)

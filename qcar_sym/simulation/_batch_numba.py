@@ -6,12 +6,17 @@ step, as the NumPy engine.  The fuzzy controller is the grid centroid of
 :meth:`qcar_sym.control.flc.FuzzyController.__call__` (saturated inputs, min/max inference over
 its rule table, the aggregate sampled on its output grid, trapezoid area and moment), so
 any :class:`~qcar_sym.control.flc.FuzzyController` with ``defuzz="grid"`` runs here.
+Its triangles are :func:`qcar_sym.control.flc.membership.trimf_scalar` compiled from the
+same source.  Numba's on-disk cache is keyed by this file only: after editing
+``trimf_scalar``, touch this file (or clear its ``__pycache__``) so the loop recompiles.
 """
 
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+
+from qcar_sym.control.flc.membership import INPUT_LABELS, trimf_scalar
 
 __all__ = ["flc_tables", "run"]
 
@@ -20,8 +25,6 @@ def flc_tables(flc):
     """Arrays of a grid-centroid FuzzyController: (tri (3, n_sets, 3), lo_hi (3, 2), gains (3,),
     rules (n_rules, 4) int: acc antecedent (0 ZE, 1 P or N), vel set, defl set, output set,
     mu (n_out, n_grid), wa, wm, output gain)."""
-    from qcar_sym.control.flc.membership import INPUT_LABELS
-
     if tuple(flc.inputs[0].labels) != INPUT_LABELS:
         raise ValueError("the compiled FLC expects the acceleration sets N, ZE, P")
     if len({len(v.triangles) for v in flc.inputs}) != 1:
@@ -42,15 +45,8 @@ def flc_tables(flc):
     )
 
 
-@nb.njit(cache=True, inline="always")
-def _tri1(x, a, b, c):
-    if x == b:
-        return 1.0
-    if a < x < b:
-        return (x - a) / (b - a)
-    if b < x < c:
-        return (c - x) / (c - b)
-    return 0.0
+#: The controller's triangle, compiled from its one source (inlined into the loop).
+_tri1 = nb.njit(inline="always")(trimf_scalar)
 
 
 @nb.njit(cache=True, inline="always")
@@ -87,6 +83,23 @@ def _flc(acc, vel, defl, tri, lo_hi, gains, rules, mu_out, wa, wm, out_gain, mus
     return out_gain * mom / area
 
 
+@nb.njit(cache=True, inline="always")
+def _step(P, Bu, Bw, x, u, w, b, k, xn):
+    """The exact plant step of simulation ``b`` at sample ``k``: x <- P x + Bu u + Bw w[b, k]."""
+    nx = x.shape[0]
+    for i in range(nx):
+        s = 0.0
+        for j in range(nx):
+            s += P[i, j] * x[j]
+        for a in range(u.shape[0]):
+            s += Bu[i, a] * u[a]
+        for q in range(w.shape[2]):
+            s += Bw[i, q] * w[b, k, q]
+        xn[i] = s
+    for i in range(nx):
+        x[i] = xn[i]
+
+
 @nb.njit(cache=True)
 def _loop(
     kind,
@@ -100,17 +113,11 @@ def _loop(
     gain,
     sky,
     limit,
-    tri,
-    lo_hi,
-    gains,
-    rules,
-    mu_out,
-    wa,
-    wm,
-    out_gain,
+    flc,
     X,
     U,
 ):
+    tri, lo_hi, gains, rules, mu_out, wa, wm, out_gain = flc
     B, n, m_w = w.shape
     nx = Phi.shape[1]
     m_u = Gu.shape[2]
@@ -172,17 +179,7 @@ def _loop(
                     )
                 u[a] = f
                 U[b, k, a] = f
-            for i in range(nx):
-                s = 0.0
-                for j in range(nx):
-                    s += P[i, j] * x[j]
-                for a in range(m_u):
-                    s += Bu[i, a] * u[a]
-                for q in range(m_w):
-                    s += Bw[i, q] * w[b, k, q]
-                xn[i] = s
-            for i in range(nx):
-                x[i] = xn[i]
+            _step(P, Bu, Bw, x, u, w, b, k, xn)
 
 
 _DUMMY = None
@@ -223,7 +220,7 @@ def run(kind, Phi, Gu, Gw, S, Saw, w, x0, gain, sky, limit, fuzzy):
         c(gain, dtype=float),
         c(sky, dtype=float),
         float(limit),
-        *tables,
+        tables,
         X,
         U,
     )

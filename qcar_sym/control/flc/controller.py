@@ -28,7 +28,7 @@ import numpy as np
 
 from qcar_sym.errors import InputError
 
-from .membership import INPUT_LABELS, OUTPUT_LABELS, FuzzyVariable, trimf
+from .membership import INPUT_LABELS, OUTPUT_LABELS, FuzzyVariable, trimf, trimf_scalar
 from .rules import ACC_LABELS, rule_table
 
 __all__ = ["FuzzyController", "MATLAB_GRID_POINTS"]
@@ -165,7 +165,7 @@ class FuzzyController:
         out = self.output
         x = np.linspace(out.lo, out.hi, self.n_grid)
         self.grid = x
-        self._mu = np.stack([self._tri(x, *t) for t in out.triangles])
+        self._mu = np.stack([trimf(x, *t) for t in out.triangles])
         self._support = []
         for row in self._mu:
             nz = np.flatnonzero(row > 0)
@@ -245,12 +245,6 @@ class FuzzyController:
         self._pos0_k = np.tile(self._pos0[:, 0], 3)[:, None]
         self._pos1_k = np.tile(self._pos1[:, 0], 3)[:, None]
 
-    @staticmethod
-    def _tri(x, a, b, c):
-        from .membership import trimf
-
-        return trimf(x, a, b, c)
-
     def _compile_exact(self) -> None:
         tris = np.array(self.output.triangles)
         lo, hi = self.output.lo, self.output.hi
@@ -303,7 +297,7 @@ class FuzzyController:
     def _levels(self, a, v, d, scratch=_fresh) -> np.ndarray:
         """Clip levels, shape ``(9, n)``, of saturated 1-D inputs (rows: output sets)."""
         n = a.size
-        ma, V, D = (_memberships(var, x) for var, x in zip(self.inputs, (a, v, d), strict=True))
+        ma, V, D = (var.saturated_memberships(x) for var, x in zip(self.inputs, (a, v, d), strict=True))
         A = np.stack([ma[1], np.maximum(ma[0], ma[2])])  # ZE, P or N
         AV = np.minimum(A[:, None, :], V[None, :, :], out=scratch("AV", (2, 3, n)))
         W = np.minimum(AV[:, :, None, :], D[None, None, :, :], out=scratch("W", (2, 3, 3, n)))
@@ -431,7 +425,7 @@ class FuzzyController:
     def _agg_at(self, xs, flat) -> np.ndarray:
         g = np.zeros_like(xs)
         for k, t in enumerate(self.output.triangles):
-            g = np.maximum(g, np.minimum(flat[:, k : k + 1], self._tri(xs, *t)))
+            g = np.maximum(g, np.minimum(flat[:, k : k + 1], trimf(xs, *t)))
         return g
 
     def _moments_exact(self, f) -> tuple[np.ndarray, np.ndarray]:
@@ -500,7 +494,7 @@ class FuzzyController:
             if x != x:
                 raise InputError(f"{var.name}: input is NaN")
             x = min(max(x, var.lo), var.hi)
-            mus.append([(i, m) for i, t in enumerate(var.triangles) if (m := _tri1(x, *t)) > 0.0])
+            mus.append([(i, m) for i, t in enumerate(var.triangles) if (m := trimf_scalar(x, *t)) > 0.0])
         ma = dict(mus[0])
         pn = max(ma.get(0, 0.0), ma.get(2, 0.0))
         A = [(i, m) for i, m in ((0, ma.get(1, 0.0)), (1, pn)) if m > 0.0]
@@ -543,29 +537,3 @@ def _ruspini_peaks(var: FuzzyVariable):
         and np.all(np.abs(c[:-1] - b[1:]) <= tol)
     )
     return b.copy() if ok else None
-
-
-def _memberships(var: FuzzyVariable, x) -> np.ndarray:
-    """Memberships of saturated 1-D ``x`` in every set of ``var``, shape ``(n_sets, n)``
-    (the values of :func:`trimf`, with fewer passes for the triangles the controller uses)."""
-    out = np.empty((len(var.triangles), x.size))
-    for i, (a, b, c) in enumerate(var.triangles):
-        if a < b < c:
-            np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0, out=out[i])
-        elif a == b == var.lo < c:  # left shoulder at the universe edge (x >= lo)
-            np.clip((c - x) / (c - b), 0.0, 1.0, out=out[i])
-        elif a < b == c == var.hi:  # right shoulder at the universe edge (x <= hi)
-            np.clip((x - a) / (b - a), 0.0, 1.0, out=out[i])
-        else:
-            out[i] = trimf(x, a, b, c)
-    return out
-
-
-def _tri1(x, a, b, c):
-    if x == b:
-        return 1.0
-    if a < x < b:
-        return (x - a) / (b - a)
-    if b < x < c:
-        return (c - x) / (c - b)
-    return 0.0

@@ -1,7 +1,8 @@
 """Membership functions (plain NumPy) and the fuzzy-set layer of one variable.
 
 The split follows scikit-fuzzy: :func:`trimf` is a plain function of an array (same
-definition as ``skfuzzy.trimf``), :class:`FuzzyVariable` is the object layer (a
+definition as ``skfuzzy.trimf``; :func:`trimf_scalar` is the same of one number, the one
+the compiled engine compiles), :class:`FuzzyVariable` is the object layer (a
 universe with named triangular sets).  Paper sec. 12, Fig. 8: the inputs have sets
 N, ZE, P; the output fa has NV NB NM NS ZE PS PM PB PV.  The paper does not print the
 shapes; :func:`uniform_partition` builds the default (triangles with peaks evenly
@@ -16,7 +17,7 @@ import numpy as np
 
 from qcar_sym.errors import InputError
 
-__all__ = ["FuzzyVariable", "INPUT_LABELS", "OUTPUT_LABELS", "trimf", "uniform_partition"]
+__all__ = ["FuzzyVariable", "INPUT_LABELS", "OUTPUT_LABELS", "trimf", "trimf_scalar", "uniform_partition"]
 
 INPUT_LABELS = ("N", "ZE", "P")
 OUTPUT_LABELS = ("NV", "NB", "NM", "NS", "ZE", "PS", "PM", "PB", "PV")
@@ -37,6 +38,42 @@ def trimf(x, a: float, b: float, c: float) -> np.ndarray:
     if b != c:
         y = np.where((b < x) & (x < c), (c - x) / (c - b), y)
     return np.where(x == b, 1.0, y)
+
+
+def trimf_scalar(x: float, a: float, b: float, c: float) -> float:
+    """Membership of one number in the triangle ``(a, b, c)``: :func:`trimf` of a scalar.
+
+    The one scalar definition of a triangular set, in plain Python on floats (no checks:
+    the caller holds ``a <= b <= c``), so that the controller's single-sample path calls it
+    and the compiled batch engine (:mod:`qcar_sym.simulation._batch_numba`) compiles this
+    same source with numba.  Equal to :func:`trimf` at every float, shoulders included.
+
+    Parameters
+    ----------
+    x : float
+        The value (in the unit of the universe).
+    a, b, c : float
+        Left foot, peak and right foot, ``a <= b <= c``.
+
+    Returns
+    -------
+    float
+        The membership in ``[0, 1]``.
+
+    Examples
+    --------
+    >>> trimf_scalar(0.25, 0.0, 0.5, 1.0), trimf_scalar(-1.0, -1.0, -1.0, 0.0), trimf_scalar(2.0, 0.0, 0.5, 1.0)
+    (0.5, 1.0, 0.0)
+    >>> trimf_scalar(0.25, 0.0, 0.5, 1.0) == float(trimf(0.25, 0.0, 0.5, 1.0))
+    True
+    """
+    if x == b:
+        return 1.0
+    if a < x < b:
+        return (x - a) / (b - a)
+    if b < x < c:
+        return (c - x) / (c - b)
+    return 0.0
 
 
 def uniform_partition(
@@ -108,6 +145,40 @@ class FuzzyVariable:
         """Membership of every set at (saturated) ``x``: shape ``x.shape + (n_sets,)``."""
         x = self.saturate(x)
         return np.stack([trimf(x, *t) for t in self.triangles], axis=-1)
+
+    def saturated_memberships(self, x: np.ndarray) -> np.ndarray:
+        """Membership of every set at 1-D ``x`` already saturated to ``[lo, hi]``: shape ``(n_sets, n)``.
+
+        The values of :func:`trimf` with fewer passes (the controller's batch path): an
+        inner triangle is ``max(min(rise, fall), 0)`` and a shoulder at the universe edge
+        one clipped line, exact for saturated ``x`` (the feet and the peak give 0 and 1).
+
+        Parameters
+        ----------
+        x : ndarray, shape (n,)
+            Values in ``[lo, hi]`` (see :meth:`saturate`).
+
+        Returns
+        -------
+        ndarray, shape (n_sets, n)
+
+        Examples
+        --------
+        >>> v = FuzzyVariable.uniform("vel", "m/s", 1.0, INPUT_LABELS)
+        >>> v.saturated_memberships(np.array([-1.0, -0.25, 0.5])).round(2).tolist()
+        [[1.0, 0.25, 0.0], [0.0, 0.75, 0.5], [0.0, 0.0, 0.5]]
+        """
+        out = np.empty((len(self.triangles), x.size))
+        for i, (a, b, c) in enumerate(self.triangles):
+            if a < b < c:
+                np.maximum(np.minimum((x - a) / (b - a), (c - x) / (c - b)), 0.0, out=out[i])
+            elif a == b == self.lo < c:  # left shoulder at the universe edge (x >= lo)
+                np.clip((c - x) / (c - b), 0.0, 1.0, out=out[i])
+            elif a < b == c == self.hi:  # right shoulder at the universe edge (x <= hi)
+                np.clip((x - a) / (b - a), 0.0, 1.0, out=out[i])
+            else:
+                out[i] = trimf(x, a, b, c)
+        return out
 
     def index(self, label: str) -> int:
         try:
