@@ -621,6 +621,25 @@ def _json_number(x: sp.Expr):
     return v.real if v.imag == 0 else str(x)
 
 
+def _decide(user: sp.Expr, ref: sp.Expr, model: QuantitySource, points, seed, time_limit) -> tuple:
+    """(same, proof, difference, symbolic result, numeric check): SymPy decides if it can in
+    ``time_limit`` seconds, else the numeric check at ``points`` seeded random points."""
+    try:
+        with _time_limit(time_limit):
+            sym_result = _symbolic(user, ref)
+    except (_Timeout, RecursionError):
+        sym_result = {"decided": False, "zero": False, "difference": None, "factor": None}
+    numeric = _numeric(user, ref, model, points, seed)
+    if sym_result["decided"]:
+        same, proof = sym_result["zero"], "symbolic"
+    else:
+        same, proof = numeric is not None and numeric <= NUMERIC_TOLERANCE, "numeric"
+    difference = sym_result["difference"]
+    if difference is None:
+        difference = user - ref
+    return same, proof, difference, sym_result, numeric
+
+
 def check(
     key: str,
     text: str,
@@ -681,20 +700,7 @@ def check(
     ident = model.identities()
     user = formula.expr.xreplace(ident)
     ref = sp.sympify(q.reference()).xreplace(ident)  # a SymPy object of the derivation
-
-    try:
-        with _time_limit(time_limit):
-            sym_result = _symbolic(user, ref)
-    except (_Timeout, RecursionError):
-        sym_result = {"decided": False, "zero": False, "difference": None, "factor": None}
-    numeric = _numeric(user, ref, model, points, seed)
-    if sym_result["decided"]:
-        same, proof = sym_result["zero"], "symbolic"
-    else:
-        same, proof = numeric is not None and numeric <= NUMERIC_TOLERANCE, "numeric"
-    difference = sym_result["difference"]
-    if difference is None:
-        difference = user - ref
+    same, proof, difference, sym_result, numeric = _decide(user, ref, model, points, seed, time_limit)
     out = {
         "model": model.name,
         "quantity": key,

@@ -132,12 +132,20 @@ def register(sub) -> None:
             "--seeds 4 --road iso8608:C --controller fuzzy --out sweep.csv"
         ),
     )
+    _add_design_arguments(p, names())
+    _add_road_arguments(p)
+    _add_run_arguments(p)
+    p.set_defaults(func=run)
+
+
+def _add_design_arguments(p, models) -> None:
+    """The model, the varied parameters and their sampling, the road seeds, fixed parameters."""
     p.add_argument(
         "--model",
         type=_model_name,
         default=None,
         metavar="NAME",
-        help=f"{' | '.join(names())} (default quarter)",
+        help=f"{' | '.join(models)} (default quarter)",
     )
     p.add_argument(
         "--vary",
@@ -177,6 +185,10 @@ def register(sub) -> None:
         metavar="NAME=VALUE",
         help="fix a parameter of the model (SI; repeatable)",
     )
+
+
+def _add_road_arguments(p) -> None:
+    """The road, the controller and the time grid of every simulation."""
     p.add_argument("--road", required=True, help="bump | step | sine | iso8608:A..H")
     p.add_argument("--controller", required=True, help="passive | fuzzy | skyhook | lqr")
     p.add_argument(
@@ -203,6 +215,10 @@ def register(sub) -> None:
         default="independent",
         help="full car: left/right roads independent or one profile (default independent)",
     )
+
+
+def _add_run_arguments(p) -> None:
+    """Where and how the chunks run, and what is printed or written."""
     p.add_argument(
         "--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://10.0.0.5:8786"
     )
@@ -227,7 +243,6 @@ def register(sub) -> None:
     p.add_argument(
         "--progress", action="store_true", help="progress bar on stderr even when it is not a terminal"
     )
-    p.set_defaults(func=run)
 
 
 def _model_name(text):

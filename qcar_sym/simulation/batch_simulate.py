@@ -158,6 +158,28 @@ def simulate_batch(
     >>> [f"{p * 1e3:.2f} mm" for p in b.outputs["zk"].max(axis=1)]
     ['9.99 mm', '10.00 mm']
     """
+    fs, vehicles, r, key = _checked_inputs(vehicles, r, fs, controller)
+    idx, parts, shared = _loop_parts(vehicles, fs, key, g, options)
+    eng = _engine(engine, key, shared.flc if shared is not None else None)
+    w = road_velocities(r, fs)
+    X, U = _run(eng, key, parts, idx, r, w, shared)
+    outputs = BatchOutputs([p.lm.outputs() for p in parts], idx, X, U, w, r)
+    n = r.shape[1]
+    return BatchResponse(
+        t=np.arange(n) / fs,
+        r=r,
+        x=X,
+        u=U,
+        outputs=outputs,
+        vehicles=vehicles,
+        fs=fs,
+        controller=key,
+        engine=eng,
+    )
+
+
+def _checked_inputs(vehicles, r, fs, controller) -> tuple:
+    """(fs, vehicles, r, controller key) once the sample rate, designs, road and controller are valid."""
     fs = float(fs)
     if not (math.isfinite(fs) and fs > 0):
         raise InputError(f"fs must be > 0 Hz and finite, got {fs!r}")
@@ -180,11 +202,17 @@ def simulate_batch(
         raise InputError(
             f"controller {controller!r} is unknown: controller must be one of {', '.join(CONTROLLERS)}"
         )
-    # one set of loop pieces per distinct design (a sweep runs each design on many seeds)
+    return fs, vehicles, r, key
+
+
+def _loop_parts(vehicles, fs: float, key: str, g: float, options) -> tuple:
+    """(index of each simulation's design, loop pieces per distinct design, the shared FLC or None).
+
+    One set of loop pieces per distinct design (a sweep runs each design on many seeds).
+    """
     index: dict[tuple, int] = {}
     idx = np.array([index.setdefault(v.values, len(index)) for v in vehicles])
-    distinct = list(index)
-    designs = [next(v for v in vehicles if v.values == d) for d in distinct]
+    designs = [next(v for v in vehicles if v.values == d) for d in index]
     shared = None
     if key == "fuzzy":  # one FLC for every simulation (it does not depend on the design)
         first = loop_parts(designs[0], fs, "fuzzy", g, **options)
@@ -192,16 +220,18 @@ def simulate_batch(
         parts = [first] + [loop_parts(v, fs, shared, g) for v in designs[1:]]
     else:
         parts = [loop_parts(v, fs, key, g, **options) for v in designs]
-    eng = _engine(engine, key, shared.flc if shared is not None else None)
+    return idx, parts, shared
 
+
+def _run(eng: str, key: str, parts, idx, r, w, shared) -> tuple[np.ndarray, np.ndarray]:
+    """(states X (B, n, 2 dof), forces U (B, n, m_u)) of the batch on engine ``eng``."""
     Phi = np.stack([p.Phi for p in parts])[idx]
     Gu = np.stack([p.Gu for p in parts])[idx]
     Gw = np.stack([p.Gw for p in parts])[idx]
     S = np.stack([np.vstack([p.sensors.acc, p.sensors.vel, p.sensors.defl]) for p in parts])[idx]
     Saw = np.stack([p.sensors.acc_w for p in parts])[idx]
     x0 = np.stack([initial_state(parts[j].lm, r[i]) for i, j in enumerate(idx)])
-    w = road_velocities(r, fs)
-    m_u = Gu.shape[2]
+    B, m_u = len(idx), Gu.shape[2]
     gain = np.zeros((B, m_u, Phi.shape[1]))
     limit = math.inf
     if key == "skyhook":
@@ -215,24 +245,10 @@ def simulate_batch(
     if eng == "numba":
         from . import _batch_numba
 
-        X, U = _batch_numba.run(_KINDS[key], Phi, Gu, Gw, S, Saw, w, x0, gain, sky, limit, shared)
-    else:
-        RW = np.matmul(w, Gw.transpose(0, 2, 1))  # (B, n, 2 dof): road term of each step
-        AW = np.matmul(w, Saw.transpose(0, 2, 1))  # (B, n, m_u): road part of the acceleration
-        X, U = _numpy_loop(key, Phi, Gu, S, AW, RW, x0, gain, sky, limit, shared)
-    outputs = BatchOutputs([p.lm.outputs() for p in parts], idx, X, U, w, r)
-    n = r.shape[1]
-    return BatchResponse(
-        t=np.arange(n) / fs,
-        r=r,
-        x=X,
-        u=U,
-        outputs=outputs,
-        vehicles=vehicles,
-        fs=fs,
-        controller=key,
-        engine=eng,
-    )
+        return _batch_numba.run(_KINDS[key], Phi, Gu, Gw, S, Saw, w, x0, gain, sky, limit, shared)
+    RW = np.matmul(w, Gw.transpose(0, 2, 1))  # (B, n, 2 dof): road term of each step
+    AW = np.matmul(w, Saw.transpose(0, 2, 1))  # (B, n, m_u): road part of the acceleration
+    return _numpy_loop(key, Phi, Gu, S, AW, RW, x0, gain, sky, limit, shared)
 
 
 class BatchOutputs(Mapping):

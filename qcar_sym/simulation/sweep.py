@@ -338,12 +338,38 @@ def sweep(
     >>> len(t), t["design"].tolist(), t["seed"].tolist()
     (4, [0, 0, 1, 1], [0, 1, 0, 1])
     """
+    m = get_model(model)
+    key = _checked_options(controller, engine, seeds, chunk, workers)
+    cars = design_points(m, vary or {}, designs, sampling, sampling_seed, params)
+    spec = SweepSpec(m.name, str(road), key, speed, float(duration), float(fs), tracks, engine)
+    # fail fast on the road, speed, duration and fs (one cheap road of the first design)
+    from .model_simulate import road_signals
+
+    road_signals(cars[0], spec.road, spec.duration, spec.fs, spec.speed, 0, spec.tracks)
+    tasks = chunks_of(cars, seeds, int(chunk))
+    rows = _Collector(out, m.parameter_names, metric_names(m), sum(len(c) for c in tasks), on_chunk)
+    try:
+        if scheduler is not None:
+            _run_dask(scheduler, spec, tasks, rows.finished)
+        elif (workers or os.cpu_count() or 1) == 1 or len(tasks) == 1:
+            for i, items in enumerate(tasks):
+                rows.finished(i, run_chunk(spec, items))
+        else:
+            _run_processes(workers or min(os.cpu_count() or 1, len(tasks)), spec, tasks, rows.finished)
+    except KeyboardInterrupt:
+        rows.flush(len(tasks))
+        raise
+    return SweepTable.from_rows(m, rows.rows())
+
+
+def _checked_options(controller, engine, seeds, chunk, workers) -> str:
+    """The controller's key, once the controller, engine, seeds, chunk and workers are valid."""
     from qcar_sym.control.baselines import CONTROLLERS
 
     from .batch_simulate import ENGINES
 
-    m = get_model(model)
-    if str(controller).strip().lower() not in CONTROLLERS:
+    key = str(controller).strip().lower()
+    if key not in CONTROLLERS:
         raise InputError(
             f"controller {controller!r} is unknown: controller must be one of {', '.join(CONTROLLERS)}"
         )
@@ -355,56 +381,43 @@ def sweep(
         raise InputError(f"chunk must be an integer >= 1, got {chunk!r}")
     if workers is not None and (int(workers) != workers or workers < 1):
         raise InputError(f"workers must be an integer >= 1, got {workers!r}")
-    cars = design_points(m, vary or {}, designs, sampling, sampling_seed, params)
-    spec = SweepSpec(
-        m.name, str(road), str(controller).strip().lower(), speed, float(duration), float(fs), tracks, engine
-    )
-    # fail fast on the road, speed, duration and fs (one cheap road of the first design)
-    from .model_simulate import road_signals
+    return key
 
-    road_signals(cars[0], spec.road, spec.duration, spec.fs, spec.speed, 0, spec.tracks)
-    tasks = chunks_of(cars, seeds, int(chunk))
-    total = sum(len(c) for c in tasks)
-    pnames, mnames = m.parameter_names, metric_names(m)
-    if out is not None:
-        from qcar_sym.io import write_text_atomic
 
-        write_text_atomic(out, csv_header(pnames, mnames))
-    results: dict[int, list[dict]] = {}
-    written = 0
-    done = 0
+class _Collector:
+    """The rows of the finished chunks; with ``out``, appended to that CSV in chunk order
+    (its header written first), and ``on_chunk(done, total)`` told after each chunk."""
 
-    def finished(i, rows):
-        nonlocal written, done
-        results[i] = rows
-        done += len(rows)
-        while out is not None and written in results:  # keep chunk order in the file
-            _append(out, csv_lines(results[written], pnames, mnames))
-            written += 1
-        if on_chunk is not None:
-            on_chunk(done, total)
+    def __init__(self, out, pnames, mnames, total: int, on_chunk):
+        self.out, self.pnames, self.mnames = out, pnames, mnames
+        self.total, self.on_chunk = total, on_chunk
+        self.results: dict[int, list[dict]] = {}
+        self.written = 0
+        self.done = 0
+        if out is not None:
+            from qcar_sym.io import write_text_atomic
 
-    def flush_finished():  # after an interrupt: the finished chunks, in order
-        nonlocal written
-        if out is None:
+            write_text_atomic(out, csv_header(pnames, mnames))
+
+    def finished(self, i: int, rows: list[dict]) -> None:
+        self.results[i] = rows
+        self.done += len(rows)
+        while self.out is not None and self.written in self.results:  # keep chunk order in the file
+            _append(self.out, csv_lines(self.results[self.written], self.pnames, self.mnames))
+            self.written += 1
+        if self.on_chunk is not None:
+            self.on_chunk(self.done, self.total)
+
+    def flush(self, n_tasks: int) -> None:
+        """After an interrupt: the finished chunks not yet written, in order."""
+        if self.out is None:
             return
-        for i in sorted(k for k in results if k >= written):
-            _append(out, csv_lines(results[i], pnames, mnames))
-        written = len(tasks)
+        for i in sorted(k for k in self.results if k >= self.written):
+            _append(self.out, csv_lines(self.results[i], self.pnames, self.mnames))
+        self.written = n_tasks
 
-    try:
-        if scheduler is not None:
-            _run_dask(scheduler, spec, tasks, finished)
-        elif (workers or os.cpu_count() or 1) == 1 or len(tasks) == 1:
-            for i, items in enumerate(tasks):
-                finished(i, run_chunk(spec, items))
-        else:
-            _run_processes(workers or min(os.cpu_count() or 1, len(tasks)), spec, tasks, finished)
-    except KeyboardInterrupt:
-        flush_finished()
-        raise
-    rows = [r for i in sorted(results) for r in results[i]]
-    return SweepTable.from_rows(m, rows)
+    def rows(self) -> list[dict]:
+        return [r for i in sorted(self.results) for r in self.results[i]]
 
 
 def _run_processes(workers, spec, tasks, finished) -> None:
