@@ -71,13 +71,13 @@ def _sec11_R():
 
 def _R_dimension():
     """Dimension R needs so that pi R V x (exact travel bracket, in s) is a variance in m^2."""
-    from qcar_sym.formula.dimensions import dim, dimension, plus
+    from qcar_sym.formula.dimensions import DIMENSIONS, dim, dimension, plus
 
     from ..rms_compare import exact_bracket
 
     bracket = dimension(exact_bracket("suspension_travel"))  # s
     # m^2 = [R] [V] [bracket] = [R] (m/s) s  ->  [R] = m
-    return plus(plus(dim(m=2), dim(m=1, s=-1), -1), bracket, -1)
+    return plus(plus(dim(m=2), dim(*DIMENSIONS["V"]), -1), bracket, -1)
 
 
 def _formula(name, eq):
@@ -761,15 +761,12 @@ SPREAD_TOL = 1e-6
 #: k1's range ratio above which eq. 33's bound is judged a misprint (the others are at most 1.33).
 BOUND_RATIO_LIMIT = 5.0
 
-#: Dimension of the intensity q = pi R V (R in m): m^2/s.
-Q_DIMENSION = (0, 2, -1)
-
 
 def _formula_reason(name: str, eq: int):
     """Reason for eq. 29-31 from the term-by-term comparison (terms, dimensions, ratio)."""
 
     def f(c) -> str:
-        from qcar_sym.formula.dimensions import dim, dimension, format_dimension, plus
+        from qcar_sym.formula.dimensions import DIMENSIONS, dim, dimension, format_dimension, plus
 
         from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
@@ -783,7 +780,8 @@ def _formula_reason(name: str, eq: int):
         if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
             text += f" (printed / exact = {ratio})"
         if name == "tyre_load_ratio":
-            var = format_dimension(plus(dimension(exact_bracket(name)), dim(*Q_DIMENSION)))
+            # pi R V [bracket]: the intensity q = pi R V (R in m) is in m^2/s
+            var = format_dimension(plus(dimension(exact_bracket(name)), dim(*DIMENSIONS["q"])))
             text += f"; pi R V [...] has the dimension {var}, an acceleration squared: the ratio needs 1/g^2"
         return text + "."
 
