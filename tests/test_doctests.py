@@ -1,4 +1,5 @@
-"""The Examples sections of the check engine's docstrings run (pytest collects no doctests)."""
+"""The Examples sections of the dimension engine, the parser, the check engine and the fuzzy sets run
+(pytest collects no doctests)."""
 
 import doctest
 import importlib
@@ -7,7 +8,14 @@ import pytest
 
 
 @pytest.mark.parametrize(
-    "name", ["qcar_sym.formula.parser", "qcar_sym.check.engine", "qcar_sym.formula.sym_json"]
+    "name",
+    [
+        "qcar_sym.formula.dimensions",
+        "qcar_sym.formula.parser",
+        "qcar_sym.formula.sym_json",
+        "qcar_sym.check.engine",
+        "qcar_sym.control.flc.membership",
+    ],
 )
 def test_docstring_examples_run(name):
     mod = importlib.import_module(name)

@@ -7,7 +7,7 @@ whitelist parser of :mod:`qcar_sym.formula.parser` (nothing is evaluated), check
 term by term, decides exact equality with SymPy and evaluates both sides at seeded random
 physical parameter points.
 
-The quantity table is a function of a small :class:`Model` object, so another model
+The quantity table is a function of a small :class:`QuantitySource` object, so another model
 plugs in by building one; :data:`QUARTER` is the 2-DOF quarter car of
 :mod:`qcar_sym.derivation`.
 
@@ -25,7 +25,6 @@ import threading
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from fractions import Fraction
 from functools import cache
 
 import numpy as np
@@ -34,7 +33,15 @@ import sympy as sp
 from qcar_sym import derivation as D
 from qcar_sym.derivation import rms as DR
 from qcar_sym.errors import InputError
-from qcar_sym.formula.dimensions import DIMENSIONS, Dim, format_dimension
+from qcar_sym.formula.dimensions import (
+    DIMENSIONS,
+    Dim,
+    dim,
+    dimension,
+    format_dimension,
+    plus,
+    unit_dimension,
+)
 from qcar_sym.formula.parser import FormulaError, Name, check_dimensions, parse
 from qcar_sym.models.symbols import PARAMETERS, info, sym
 
@@ -48,7 +55,7 @@ __all__ = [
     "QUARTER",
     "TIME_LIMIT",
     "FormulaError",
-    "Model",
+    "QuantitySource",
     "Quantity",
     "check",
     "get_model",
@@ -75,8 +82,13 @@ KINDS = {
 
 
 @dataclass(frozen=True, eq=False)
-class Model:
-    """What :func:`quantities` needs to know about a model.
+class QuantitySource:
+    """A model as the check engine sees it: where :func:`quantities` takes its quantities from.
+
+    The derivation's quantities (equations of motion, M, C, K, transfer functions, output
+    definitions, variances) and the names a formula may use with their dimensions and
+    sampling ranges.  Not a :class:`qcar_sym.models.base.Model` (a model of the registry):
+    :func:`from_registry` builds the source of one.
 
     Parameters and road symbols are positive and sampled log-uniformly in ``ranges``;
     coordinates and inputs are signals of time (written ``zk``, ``zk_d``, ``zk_dd`` in a
@@ -147,7 +159,7 @@ def _pi_rv() -> dict:
 
 
 #: The 2-DOF quarter car of :mod:`qcar_sym.derivation` (Tab. 1 symbols).
-QUARTER = Model(
+QUARTER = QuantitySource(
     name="quarter",
     description="2-DOF quarter car (paper eq. 1-25 and sec. 10; qcar_sym.derivation)",
     parameters=PARAMETERS,
@@ -180,30 +192,9 @@ QUARTER = Model(
     identities=_pi_rv,
 )
 
-_UNITS = {"kg": (1, 0, 0), "m": (0, 1, 0), "s": (0, 0, 1), "N": (1, 1, -2), "rad": (0, 0, 0), "1": (0, 0, 0)}
 
-
-def unit_dimension(unit: str) -> tuple[int, int, int]:
-    """(kg, m, s) exponents of a unit of the model tables: ``"N s/m"``, ``"kg m^2"``, ``"m/s^2"``.
-
-    Examples
-    --------
-    >>> unit_dimension("N s/m"), unit_dimension("kg m^2"), unit_dimension("rad/s^2")
-    ((1, 0, -1), (1, 2, 0), (0, 0, -2))
-    """
-    total = [0, 0, 0]
-    num, _, den = unit.partition("/")
-    for sign, part in ((1, num), (-1, den)):
-        for factor in part.split():
-            base, _, power = factor.partition("^")
-            vec = _UNITS[base]
-            k = sign * int(power or 1)
-            total = [t + k * v for t, v in zip(total, vec, strict=True)]
-    return tuple(total)
-
-
-def from_registry(name: str) -> Model:
-    """A :class:`Model` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
+def from_registry(name: str) -> QuantitySource:
+    """A :class:`QuantitySource` of the check engine for a symbolic model of :mod:`qcar_sym.models`.
 
     Its quantities are the transfer functions, equation-of-motion rows and M, C, K entries
     of :mod:`qcar_sym.derivation.model` (no RMS variances: those are in closed form for
@@ -236,7 +227,7 @@ def from_registry(name: str) -> Model:
     }
     ranges["g"] = (9.78, 9.83)
     X = DM.matrices(m)
-    return Model(
+    return QuantitySource(
         name=m.name,
         description=f"{m.title} (qcar_sym.models.{m.name}; qcar_sym.derivation.model)",
         parameters=m.parameter_names,
@@ -268,10 +259,10 @@ def model_names() -> tuple[str, ...]:
 
 #: The models ``check --model`` accepts, built on first use (``quarter`` is the paper's
 #: 5-parameter car with its RMS variances; the others come from :mod:`qcar_sym.models`).
-MODELS: dict[str, Model] = {QUARTER.name: QUARTER}
+MODELS: dict[str, QuantitySource] = {QUARTER.name: QUARTER}
 
 
-def get_model(name: str) -> Model:
+def get_model(name: str) -> QuantitySource:
     """The model of a name (the ``--model`` of ``check``).
 
     Parameters
@@ -281,7 +272,7 @@ def get_model(name: str) -> Model:
 
     Returns
     -------
-    Model
+    QuantitySource
 
     Raises
     ------
@@ -309,47 +300,8 @@ def get_model(name: str) -> Model:
 # ---------------------------------------------------------------- the quantity table
 
 
-def _dim(t) -> Dim:
-    return tuple(Fraction(x) for x in t)
-
-
-def _plus(a: Dim, b: Dim, k=1) -> Dim:
-    return tuple(x + k * y for x, y in zip(a, b, strict=True))
-
-
-_ZERO: Dim = (Fraction(0),) * 3
-
-
 def _deriv_name(name: str, order: int) -> str:
     return name + ("_" + "d" * order if order else "")
-
-
-def _expr_dimension(expr: sp.Expr, table: Mapping[str, Dim]) -> Dim:
-    """Dimension of a SymPy expression of the model (signals, derivatives); sums must agree."""
-    time = _dim(table["t"])
-    if expr.is_number:
-        return _ZERO
-    if isinstance(expr, sp.Symbol):
-        return table[expr.name]
-    if isinstance(expr, sp.Derivative):
-        order = sum(n for _, n in expr.variable_count)
-        return _plus(_expr_dimension(expr.expr, table), time, -order)
-    if isinstance(expr, sp.core.function.AppliedUndef):
-        return table[expr.func.__name__]
-    if isinstance(expr, sp.Add):
-        dims = {_expr_dimension(a, table) for a in expr.args}
-        if len(dims) != 1:
-            raise AssertionError(f"the model's {expr} is not dimensionally homogeneous")
-        return dims.pop()
-    if isinstance(expr, sp.Mul):
-        total = _ZERO
-        for a in expr.args:
-            total = _plus(total, _expr_dimension(a, table))
-        return total
-    if isinstance(expr, sp.Pow) and expr.exp.is_Rational:
-        base = _expr_dimension(expr.base, table)
-        return tuple(x * Fraction(int(expr.exp.p), int(expr.exp.q)) for x in base)
-    raise AssertionError(f"no dimension for {expr!r}")
 
 
 def _to_symbols(expr: sp.Expr) -> sp.Expr:
@@ -364,7 +316,7 @@ def _to_symbols(expr: sp.Expr) -> sp.Expr:
     return expr.xreplace(fs)
 
 
-def _residual_text(expr: sp.Expr, model: Model) -> str:
+def _residual_text(expr: sp.Expr, model: QuantitySource) -> str:
     """A residual grouped by signal order: accelerations, velocities, positions, inputs."""
     groups = [[_deriv_name(c, k) for c in model.coordinates] for k in (2, 1, 0)]
     groups.append(list(model.inputs))
@@ -381,7 +333,7 @@ def _residual_text(expr: sp.Expr, model: Model) -> str:
     return " + ".join(parts).replace("+ -", "- ")
 
 
-def name_table(model: Model = QUARTER) -> dict[str, Name]:
+def name_table(model: QuantitySource = QUARTER) -> dict[str, Name]:
     """Every name a formula of the model may use, with its symbol and dimension (derives nothing).
 
     Parameters, road symbols and ``s``; each coordinate with its derivatives ``_d`` and
@@ -389,7 +341,7 @@ def name_table(model: Model = QUARTER) -> dict[str, Name]:
 
     Parameters
     ----------
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
 
     Returns
@@ -405,17 +357,17 @@ def name_table(model: Model = QUARTER) -> dict[str, Name]:
     """
     table = {}
     for n in (*model.parameters, *model.road, "s"):
-        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
-    time = _dim(model.dimensions["t"])
+        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+    time = dim(*model.dimensions["t"])
     for c in model.coordinates:
-        base = _dim(model.dimensions[c])
+        base = dim(*model.dimensions[c])
         for order, what in ((0, ""), (1, "velocity of "), (2, "acceleration of ")):
             n = _deriv_name(c, order)
-            table[n] = Name(model.sym(n), _plus(base, time, -order), what + model.meaning(c))
+            table[n] = Name(model.sym(n), plus(base, time, -order), what + model.meaning(c))
     for u in model.inputs:
-        table[u] = Name(model.sym(u), _dim(model.dimensions[u]), model.meaning(u))
+        table[u] = Name(model.sym(u), dim(*model.dimensions[u]), model.meaning(u))
     for n in model.extra_signals:
-        table[n] = Name(model.sym(n), _dim(model.dimensions[n]), model.meaning(n))
+        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
     return table
 
 
@@ -423,12 +375,12 @@ def _subset(table: Mapping[str, Name], names) -> dict[str, Name]:
     return {n: table[n] for n in names}
 
 
-def quantities(model: Model = QUARTER) -> dict[str, Quantity]:
+def quantities(model: QuantitySource = QUARTER) -> dict[str, Quantity]:
     """Every quantity of a model a formula can be checked against, by key.
 
     Parameters
     ----------
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
 
     Returns
@@ -449,9 +401,9 @@ def quantities(model: Model = QUARTER) -> dict[str, Quantity]:
 
 
 @cache
-def _quantities(model: Model) -> dict[str, Quantity]:
+def _quantities(model: QuantitySource) -> dict[str, Quantity]:
     names = name_table(model)
-    dims = {n: _dim(d) for n, d in model.dimensions.items()}
+    dims = {n: dim(*d) for n, d in model.dimensions.items()}
     dims.update({n: v.dimension for n, v in names.items()})
     params = list(model.parameters)
     signals = [n for n in names if n not in (*model.parameters, *model.road, "s")]
@@ -466,13 +418,12 @@ def _quantities(model: Model) -> dict[str, Quantity]:
                 num, den = model.transfer_function(key)
                 return num.as_expr() / den.as_expr()
 
-            d_out = _expr_dimension(defs()[o], dims)
-            dim = _plus(d_out, dims[u], -1)
+            d_out = dimension(defs()[o], table=dims)
             out[key] = Quantity(
                 key,
                 "transfer_function",
                 f"{meaning} per {model.meaning(u)} [{model.unit(u)}]",
-                dim,
+                plus(d_out, dims[u], -1),
                 _subset(names, [*params, "s"]),
                 "Y(s)/U(s) at zero initial conditions, a rational function of s (num/den in any arrangement)",
                 cache(ref),
@@ -485,7 +436,7 @@ def _quantities(model: Model) -> dict[str, Quantity]:
     eom_dims = []
     for i, c in enumerate(model.coordinates):
         ref = eom[i]
-        d = _expr_dimension(ref(), dims)
+        d = dimension(ref(), table=dims)
         eom_dims.append(d)
         residual = _residual_text(ref(), model)
         out[f"eom.{c}"] = Quantity(
@@ -508,7 +459,7 @@ def _quantities(model: Model) -> dict[str, Quantity]:
                     key,
                     "matrix_entry",
                     f"{what} matrix, row {i + 1} ({ci}), column {j + 1} ({cj})",
-                    _plus(eom_dims[i], names[qj].dimension, -1),
+                    plus(eom_dims[i], names[qj].dimension, -1),
                     _subset(names, params),
                     f"coefficient of {qj} in eom.{ci}",
                     cache(lambda letter=letter, i=i, j=j: mats()[letter][i, j]),
@@ -520,7 +471,7 @@ def _quantities(model: Model) -> dict[str, Quantity]:
             key,
             "variance",
             model.variance_meanings[v],
-            _expr_dimension(fn(), dims),
+            dimension(fn(), table=dims),
             _subset(names, [*params, *model.road]),
             "stationary variance under white road velocity of intensity q [m^2/s]; write q or pi*R*V",
             cache(fn),
@@ -528,7 +479,7 @@ def _quantities(model: Model) -> dict[str, Quantity]:
     return out
 
 
-def list_quantities(model: Model = QUARTER) -> list[dict]:
+def list_quantities(model: QuantitySource = QUARTER) -> list[dict]:
     """The rows of ``check --list``: key, kind, meaning, dimension, names, convention.
 
     Examples
@@ -632,7 +583,7 @@ def _symbolic(user: sp.Expr, ref: sp.Expr) -> dict:
     return result
 
 
-def _sample(symbols: list[sp.Symbol], model: Model, rng: np.random.Generator) -> dict:
+def _sample(symbols: list[sp.Symbol], model: QuantitySource, rng: np.random.Generator) -> dict:
     vals = {}
     for x in symbols:
         name = x.name
@@ -647,7 +598,7 @@ def _sample(symbols: list[sp.Symbol], model: Model, rng: np.random.Generator) ->
     return vals
 
 
-def _numeric(user: sp.Expr, ref: sp.Expr, model: Model, points: int, seed: int) -> float | None:
+def _numeric(user: sp.Expr, ref: sp.Expr, model: QuantitySource, points: int, seed: int) -> float | None:
     """Max relative difference |u - r| / max(|u|, |r|) at seeded random points (30 digits)."""
     rng = np.random.default_rng(seed)
     symbols = sorted(user.free_symbols | ref.free_symbols, key=lambda x: x.name)
@@ -670,10 +621,29 @@ def _json_number(x: sp.Expr):
     return v.real if v.imag == 0 else str(x)
 
 
+def _decide(user: sp.Expr, ref: sp.Expr, model: QuantitySource, points, seed, time_limit) -> tuple:
+    """(same, proof, difference, symbolic result, numeric check): SymPy decides if it can in
+    ``time_limit`` seconds, else the numeric check at ``points`` seeded random points."""
+    try:
+        with _time_limit(time_limit):
+            sym_result = _symbolic(user, ref)
+    except (_Timeout, RecursionError):
+        sym_result = {"decided": False, "zero": False, "difference": None, "factor": None}
+    numeric = _numeric(user, ref, model, points, seed)
+    if sym_result["decided"]:
+        same, proof = sym_result["zero"], "symbolic"
+    else:
+        same, proof = numeric is not None and numeric <= NUMERIC_TOLERANCE, "numeric"
+    difference = sym_result["difference"]
+    if difference is None:
+        difference = user - ref
+    return same, proof, difference, sym_result, numeric
+
+
 def check(
     key: str,
     text: str,
-    model: Model = QUARTER,
+    model: QuantitySource = QUARTER,
     *,
     points: int = DEFAULT_POINTS,
     seed: int = DEFAULT_SEED,
@@ -687,7 +657,7 @@ def check(
         A key of :func:`quantities`, e.g. ``"zk/zr"``, ``"eom.zk"``, ``"M[1,1]"``.
     text : str
         The formula (Python syntax, parsed by :func:`qcar_sym.formula.parser.parse`).
-    model : Model
+    model : QuantitySource
         The model (default: the quarter car).
     points, seed : int
         Random physical parameter points of the numeric check and the seed of
@@ -730,20 +700,7 @@ def check(
     ident = model.identities()
     user = formula.expr.xreplace(ident)
     ref = sp.sympify(q.reference()).xreplace(ident)  # a SymPy object of the derivation
-
-    try:
-        with _time_limit(time_limit):
-            sym_result = _symbolic(user, ref)
-    except (_Timeout, RecursionError):
-        sym_result = {"decided": False, "zero": False, "difference": None, "factor": None}
-    numeric = _numeric(user, ref, model, points, seed)
-    if sym_result["decided"]:
-        same, proof = sym_result["zero"], "symbolic"
-    else:
-        same, proof = numeric is not None and numeric <= NUMERIC_TOLERANCE, "numeric"
-    difference = sym_result["difference"]
-    if difference is None:
-        difference = user - ref
+    same, proof, difference, sym_result, numeric = _decide(user, ref, model, points, seed, time_limit)
     out = {
         "model": model.name,
         "quantity": key,

@@ -256,105 +256,119 @@ def parse_srepr(text: str):
     """
     if not isinstance(text, str):
         raise Unstorable("srepr text must be a string")
-    stack: list[_Call] = [_Call(None, "", 0)]  # the outermost frame holds the result
-    pos = 0
-    expect_value = True  # a value may start here (after '(' '[' ',' '=' or at the start)
-    negate = False
+    return _SreprParser(text).run()
 
-    def push_value(v, at):
-        top = stack[-1]
-        if top.key is not None:
-            top.kwargs[top.key] = v
+
+class _SreprParser:
+    """The state of :func:`parse_srepr`: a stack of open calls and lists, one token at a time."""
+
+    def __init__(self, text: str):
+        self.text = text
+        self.stack: list[_Call] = [_Call(None, "", 0)]  # the outermost frame holds the result
+        self.pos = 0
+        self.expect_value = True  # a value may start here (after '(' '[' ',' '=' or at the start)
+        self.negate = False
+        self.last = None  # the value just completed (it may be called: Function('zk')(t))
+
+    def run(self):
+        text = self.text
+        while True:
+            m = _TOKEN.match(text, self.pos)
+            if m is None:
+                if text[self.pos :].strip():
+                    raise Unstorable(f"unexpected text at character {self.pos}")
+                break
+            at, self.pos = m.start(m.lastgroup), m.end()
+            kind, tok = m.lastgroup, m.group(m.lastgroup)
+            if kind == "punct" and tok == "(" and self.last is not None and not self.expect_value:
+                self._call_last(at)
+            elif kind in ("name", "number", "string"):
+                self._atom(kind, tok, at)
+            else:
+                self._punct(tok, at)
+        stack = self.stack
+        if len(stack) != 1 or len(stack[0].args) != 1 or self.negate:
+            raise Unstorable("incomplete srepr text")
+        return stack[0].args[0]
+
+    def _push_value(self, v, at) -> None:
+        top = self.stack[-1]
+        key = top.key
+        if key is not None:
+            top.kwargs[key] = v
             top.key = None
         else:
             if top.kwargs and top.close == ")":
                 raise Unstorable(f"positional argument after a keyword (character {at})")
             top.args.append(v)
+        self.last, self.expect_value = (None, key), False
 
-    last = None  # the value just completed (it may be called: Function('zk')(t))
-    while True:
-        m = _TOKEN.match(text, pos)
-        if m is None:
-            if text[pos:].strip():
-                raise Unstorable(f"unexpected text at character {pos}")
-            break
-        at, pos = m.start(m.lastgroup), m.end()
-        kind, tok = m.lastgroup, m.group(m.lastgroup)
-        if kind == "punct" and tok == "(" and last is not None and not expect_value:
-            # a call of the value just completed: take it back from its frame
-            top = stack[-1]
-            callee = top.kwargs.pop(last[1]) if last[1] is not None else top.args.pop()
-            stack.append(_Call(callee, ")", at))
-            expect_value, last = True, None
-            continue
-        if kind in ("name", "number", "string"):
-            if not expect_value:
-                raise Unstorable(f"unexpected {tok!r} at character {at}")
-            if kind == "name":
-                nxt = _TOKEN.match(text, pos)
-                follows = nxt.group(nxt.lastgroup) if nxt else ""
-                if follows == "=" and stack[-1].close == ")" and not negate:
-                    stack[-1].key = tok
-                    pos = nxt.end()
-                    continue
-                if follows == "(" and tok in CLASSES and not negate:
-                    pos = nxt.end()
-                    stack.append(_Call(tok, ")", at))
-                    last = None
-                    continue
-                if tok in ("True", "False") and not negate:
-                    value = tok == "True"
-                elif tok in CONSTANTS and (not negate or tok == "oo"):
-                    value = _namespace()[tok]
-                else:
-                    raise Unstorable(f"{tok!r} is not an allowed name (character {at})")
-            elif kind == "number":
-                value = float(tok) if any(c in tok for c in ".eE") else int(tok)
-                if isinstance(value, float) and not math.isfinite(value):
-                    raise Unstorable(f"non-finite number at character {at}")
+    def _call_last(self, at) -> None:
+        # a call of the value just completed: take it back from its frame
+        top = self.stack[-1]
+        callee = top.kwargs.pop(self.last[1]) if self.last[1] is not None else top.args.pop()
+        self.stack.append(_Call(callee, ")", at))
+        self.expect_value, self.last = True, None
+
+    def _atom(self, kind, tok, at) -> None:
+        if not self.expect_value:
+            raise Unstorable(f"unexpected {tok!r} at character {at}")
+        negate = self.negate
+        if kind == "name":
+            nxt = _TOKEN.match(self.text, self.pos)
+            follows = nxt.group(nxt.lastgroup) if nxt else ""
+            if follows == "=" and self.stack[-1].close == ")" and not negate:
+                self.stack[-1].key = tok
+                self.pos = nxt.end()
+                return
+            if follows == "(" and tok in CLASSES and not negate:
+                self.pos = nxt.end()
+                self.stack.append(_Call(tok, ")", at))
+                self.last = None
+                return
+            if tok in ("True", "False") and not negate:
+                value = tok == "True"
+            elif tok in CONSTANTS and (not negate or tok == "oo"):
+                value = _namespace()[tok]
             else:
-                if negate:
-                    raise Unstorable(f"'-' before a string (character {at})")
-                value = _string(tok)
+                raise Unstorable(f"{tok!r} is not an allowed name (character {at})")
+        elif kind == "number":
+            value = float(tok) if any(c in tok for c in ".eE") else int(tok)
+            if isinstance(value, float) and not math.isfinite(value):
+                raise Unstorable(f"non-finite number at character {at}")
+        else:
             if negate:
-                value, negate = -value, False
-            key = stack[-1].key
-            push_value(value, at)
-            last, expect_value = (None, key), False
-            continue
-        # punctuation
-        if tok == "-":
-            if not expect_value or negate:
-                raise Unstorable(f"unexpected '-' at character {at}")
-            negate = True
-            continue
+                raise Unstorable(f"'-' before a string (character {at})")
+            value = _string(tok)
         if negate:
+            value, self.negate = -value, False
+        self._push_value(value, at)
+
+    def _punct(self, tok, at) -> None:
+        if tok == "-":
+            if not self.expect_value or self.negate:
+                raise Unstorable(f"unexpected '-' at character {at}")
+            self.negate = True
+            return
+        if self.negate:
             raise Unstorable(f"'-' before {tok!r} (character {at})")
         if tok == "[":
-            if not expect_value:
+            if not self.expect_value:
                 raise Unstorable(f"unexpected '[' at character {at}")
-            stack.append(_Call(None, "]", at))
-            last = None
-            continue
-        if tok in ")]":
-            top = stack[-1]
-            if top.close != tok or top.key is not None or (expect_value and (top.args or top.kwargs)):
+            self.stack.append(_Call(None, "]", at))
+            self.last = None
+        elif tok in ")]":
+            top = self.stack[-1]
+            if top.close != tok or top.key is not None or (self.expect_value and (top.args or top.kwargs)):
                 raise Unstorable(f"unexpected {tok!r} at character {at}")
-            stack.pop()
-            value = _apply(top)
-            key = stack[-1].key
-            push_value(value, at)
-            last, expect_value = (None, key), False
-            continue
-        if tok == ",":
-            if expect_value or len(stack) == 1:
+            self.stack.pop()
+            self._push_value(_apply(top), at)
+        elif tok == ",":
+            if self.expect_value or len(self.stack) == 1:
                 raise Unstorable(f"unexpected ',' at character {at}")
-            expect_value, last = True, None
-            continue
-        raise Unstorable(f"unexpected {tok!r} at character {at}")
-    if len(stack) != 1 or len(stack[0].args) != 1 or negate:
-        raise Unstorable("incomplete srepr text")
-    return stack[0].args[0]
+            self.expect_value, self.last = True, None
+        else:
+            raise Unstorable(f"unexpected {tok!r} at character {at}")
 
 
 _MAX_DEGREE = 10_000  # of a stored Poly in any generator (a dense representation)
