@@ -437,7 +437,8 @@ def test_row15_optimise_json_has_the_analyse_names_and_keeps_the_old(capsys):
     assert old | {"body_acc_m_s2", "suspension_travel_m"} <= set(res["rms"])
     assert res["rms"]["body_acc_m_s2"] == res["rms"]["body_acc"]
     assert res["rms"]["suspension_travel_m"] == res["rms"]["suspension_travel"]
-    assert res["objective_m_s2"] == res["objective"] and res["parameters"] == res["x"]
+    assert res["objective_m_s2"] == res["objective"] == res["objective_value"]
+    assert {n: res["parameters"][n] for n in res["x"]} == res["x"] and res["parameters"]["ct"] == 0.0
     code, js, _ = error_of(["analyse", "--json"], capsys)
     car = O.Problem().rms([res["x"][n] for n in PARAMETERS])
     assert math.isclose(res["rms"]["body_acc_m_s2"], car["body_acc"])

@@ -122,6 +122,45 @@ def test_optimise_model_quarter_without_vary_is_the_eq33_problem(capsys):
     assert new["feasible"] and set(new["varied"]) == {"m1", "m2", "cs", "k1", "k2"}
 
 
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--model", "quarter"],
+        ["--param", "m1=200"],
+        ["--model", "quarter", "--param", "m1=200"],
+        ["--limit", "suspension_travel=0.01"],
+        ["--objective", "paper"],
+    ],
+)
+def test_optimise_prints_one_object_whatever_the_flags(extra, capsys):
+    from qcar_sym.cli._optimise_json import KEYS, PROBLEM_KEYS
+
+    old = run_json(["optimise", "--method", "sqp", "--json"], capsys)
+    new = run_json(["optimise", "--method", "sqp", "--json", *extra], capsys)
+    assert tuple(old) == tuple(new) == KEYS and tuple(new["problem"]) == PROBLEM_KEYS
+    for o in (old, new):
+        assert o["objective"] == o["objective_value"] == o["objective_m_s2"]
+        assert o["objective_output"] == "body_acc" and set(o["rms"]) == set(old["rms"])
+        assert set(o["constraint_margins"]) == {"tyre_load_ratio/a - 1", "suspension_travel/b - 1"}
+        for k, c in o["constraints"].items():  # the margins are the constraints' RMS over their limits
+            letter = {"tyre_load_ratio": "a", "suspension_travel": "b"}[k]
+            assert o["constraint_margins"][f"{k}/{letter} - 1"] == pytest.approx(
+                c["rms"] / c["limit"] - 1, abs=1e-15
+            )
+    if "--objective" not in extra:
+        assert new["objective"] == pytest.approx(old["objective"], rel=1e-9)
+
+
+def test_optimise_limit_adds_to_eq33_and_never_drops_the_tyre_limit(capsys):
+    out = run_json(["optimise", "--method", "sqp", "--json", "--limit", "suspension_travel=0.007"], capsys)
+    assert out["constraints"]["tyre_load_ratio"]["limit"] == 0.5  # eq. 33's a stays
+    assert out["constraints"]["suspension_travel"]["limit"] == 0.007  # the user's value on b's output
+    assert out["constraints"]["suspension_travel"]["rms"] <= 0.007 * (1 + 1e-6)
+    out = run_json(["optimise", "--method", "sqp", "--json", "--limit", "wheel_acc=1000"], capsys)
+    assert set(out["constraints"]) == {"tyre_load_ratio", "suspension_travel", "wheel_acc"}
+    assert "wheel_acc/limit - 1" in out["constraint_margins"]
+
+
 def test_optimise_any_model_feasible_exit_0_and_impossible_limit_exit_1(capsys):
     base = [
         "optimise",

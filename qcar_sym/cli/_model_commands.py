@@ -3,7 +3,9 @@
 ``optimise --model NAME --vary NAME=LO:HI ... [--limit OUTPUT=MAX ...]`` minimises the
 exact random-road RMS of ``--objective-output`` (default: the model's first RMS output)
 over the varied parameters; ``--model quarter`` without ``--vary`` uses the eq. 33 box and
-limits (passed in from the paper's data here, at the command line, not by the core).
+limits (passed in from the paper's data here, at the command line, not by the core), and
+``--limit`` adds to those limits.  Its JSON is the one object of ``optimise --json``
+(:mod:`._optimise_json`).
 ``simulate --model NAME`` runs one controller per actuator on the named road, with the
 rear contacts delayed by the wheelbase.
 """
@@ -90,7 +92,7 @@ def run_optimise(args, q: float) -> int:
                 f"--vary: give at least one parameter of model {vehicle.model.name!r} to optimise, NAME=LO:HI"
             )
         vary, paper_limits = _paper_quarter_problem()
-        limits = limits or paper_limits
+        limits = {**paper_limits, **limits}  # --limit adds to eq. 33 (on the same output: its value)
     if args.method == "sqp" and args.seed is not None:
         raise InputError("--seed applies to --method ga only (SQP is deterministic)")
     res = optimise_model(
@@ -106,22 +108,7 @@ def run_optimise(args, q: float) -> int:
         pop_size=args.pop_size,
         n_gen=args.generations,
     )
-    out = {
-        "model": res.model,
-        "method": res.method,
-        "parameters": res.parameters,
-        "varied": {n: list(vary[n]) for n in res.varied},
-        "objective": res.objective,
-        "objective_value": res.objective_value,
-        "constraints": res.constraints,
-        "feasible": res.feasible,
-        "max_violation": res.max_violation,
-        "success": res.success,
-        "message": res.message,
-        "iterations": res.iterations,
-        "evaluations": res.evaluations,
-        "problem": {"q_m2_s": q, "speed_m_s": args.speed, "tracks": args.tracks},
-    }
+    out = _model_object(res, vehicle, vary, q, args)
     if args.json:
         print(json.dumps(out, indent=2))
     else:
@@ -139,6 +126,39 @@ def run_optimise(args, q: float) -> int:
         )
         return 1
     return 0
+
+
+def _model_object(res, vehicle, vary: dict, q: float, args) -> dict:
+    """The JSON object (:mod:`qcar_sym.cli._optimise_json`) of a generic run."""
+    from ._optimise_json import optimise_object, rms_at
+
+    best = vehicle.replace(**res.parameters)
+    return optimise_object(
+        vehicle.model,
+        res.constraints,
+        {
+            "objective": "exact",
+            "constraints": "exact",
+            "q_m2_s": q,
+            "speed_m_s": args.speed,
+            "tracks": args.tracks,
+        },
+        method=res.method,
+        x={n: res.parameters[n] for n in res.varied},
+        parameters=res.parameters,
+        varied={n: list(vary[n]) for n in res.varied},
+        objective_value=res.objective_value,
+        objective_output=res.objective,
+        rms=rms_at(best, q, args.speed, args.tracks),
+        feasible=res.feasible,
+        success=res.success,
+        message=res.message,
+        history_length=len(res.history),
+        nit=res.iterations,
+        nfev=res.evaluations,
+        iterations=res.iterations,
+        evaluations=res.evaluations,
+    )
 
 
 def add_simulate_options(p: argparse.ArgumentParser) -> None:

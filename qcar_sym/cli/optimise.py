@@ -1,13 +1,15 @@
 """``optimise``: eq. 32-33 design optimisation by SQP (SLSQP) or a GA (pymoo), as JSON.
 
-Prints one JSON object: the method, the optimum ``x`` (m1, m2, cs, k1, k2; SI; also as
-``parameters``), the objective (also ``objective_m_s2``), the exact RMS at the optimum
+Prints one JSON object whose keys do not depend on the flags (:mod:`._optimise_json`):
+the method, the optimum ``x`` (m1, m2, cs, k1, k2; SI) and ``parameters`` (every parameter
+of the model), the objective's value (``objective``, also ``objective_m_s2``,
+``objective_value``) and output (``objective_output``), the exact RMS at the optimum
 (``rms``: ``body_acc``, ``suspension_travel``, ``tyre_load_ratio`` and the unit-suffixed
-``body_acc_m_s2``, ``suspension_travel_m``), the constraint values, ``feasible``,
-iteration/evaluation counts and ``history_length`` (entries of the convergence history).
+``body_acc_m_s2``, ``suspension_travel_m``), ``constraints`` (``{output: {"rms",
+"limit"}}``) and their ``constraint_margins``, ``feasible``, iteration/evaluation counts
+and ``history_length`` (entries of the convergence history).
 Exit 0 for a feasible optimum; 1 when no design meets the constraints (``INFEASIBLE`` on
-stderr; the JSON, or the text, of the least-infeasible design is still printed).
-"""
+stderr; the JSON, or the text, of the least-infeasible design is still printed)."""
 
 from __future__ import annotations
 
@@ -55,13 +57,7 @@ def run(args) -> int:
             pop_size=args.pop_size,
             n_gen=args.generations,
         )
-    out = res.as_dict()
-    out["problem"] = {
-        "objective": args.objective,
-        "constraints": args.constraints,
-        "q_m2_s": q,
-        "speed_m_s": args.speed,
-    }
+    out = _paper_object(res, problem, args)
     check_finite(out)
     if args.json:
         print(json.dumps(out, indent=2))
@@ -79,6 +75,54 @@ def run(args) -> int:
         print(line, file=sys.stderr if args.json else sys.stdout)  # stdout stays one JSON object
         return 1
     return 0
+
+
+def _paper_object(res, problem, args) -> dict:
+    """The JSON object (:mod:`qcar_sym.cli._optimise_json`) of an eq. 32-33 run."""
+    from qcar_sym.kernels.rms import rms_and_gradient
+    from qcar_sym.models.symbols import PARAMETERS
+    from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.paper.optimise import BOUNDS
+
+    from ._optimise_json import optimise_object
+
+    vehicle = Vehicle.default("quarter")
+    p = [res.x[n] for n in PARAMETERS]
+    cv = rms_and_gradient(problem.constraints)(*p, problem.q, problem.g)[0]  # the kernel of the run
+    constraints = {
+        "tyre_load_ratio": {"rms": cv[2], "limit": problem.a},
+        "suspension_travel": {"rms": cv[1], "limit": problem.b},
+    }
+    d = res.as_dict()
+    return optimise_object(
+        vehicle.model,
+        constraints,
+        {
+            "objective": args.objective,
+            "constraints": args.constraints,
+            "q_m2_s": problem.q,
+            "speed_m_s": args.speed,
+            "tracks": "independent",
+        },
+        method=res.method,
+        x=res.x,
+        parameters={**vehicle.as_dict(), **res.x},
+        varied={n: list(BOUNDS[n]) for n in PARAMETERS},
+        objective_value=res.objective,
+        objective_output="body_acc",
+        rms=d["rms"],
+        feasible=res.feasible,
+        success=res.success,
+        message=res.message,
+        history_length=len(res.history),
+        nit=res.nit,
+        nfev=res.nfev,
+        njev=res.njev,
+        iterations=res.nit,
+        evaluations=res.nfev,
+        active=res.active,
+        kkt=res.kkt,
+    )
 
 
 def register(sub) -> None:
