@@ -82,7 +82,7 @@ def test_row01_ga_infeasible_prints_least_infeasible_design_and_exits_1(capsys):
     # least infeasible: no better than 20000 random designs of the box
     z = pr.lower + np.random.default_rng(0).uniform(size=(20000, 5)) * (pr.upper - pr.lower)
     _, c, _, _ = pr.evaluate(z)
-    assert max(res["constraints"].values()) <= c.max(axis=1).min()
+    assert max(res["constraint_margins"].values()) <= c.max(axis=1).min()
 
 
 # --- row 2: the SQP optimum does not depend on R V -----------------------------------------
@@ -278,7 +278,7 @@ def test_row09_huge_integer_in_params_file(tmp_path, capsys):
     [
         ("qcar_sym.simulation.simulate.simulate", ["simulate", "--road", "bump"]),
         ("qcar_sym.paper.reproduction.report.rows_in_paper_order", ["reproduce"]),
-        ("qcar_sym.paper.optimise.sqp", ["optimise", "--method", "sqp"]),
+        ("qcar_sym.design.model_optimise.optimise_model", ["optimise", "--method", "sqp"]),
     ],
 )
 def test_row10_ctrl_c_is_one_line_exit_130(target, argv, monkeypatch, capsys, tmp_path):

@@ -151,6 +151,17 @@ def test_optimise_prints_one_object_whatever_the_flags(extra, capsys):
         assert new["objective"] == pytest.approx(old["objective"], rel=1e-9)
 
 
+def test_optimise_quarter_sqp_keeps_exact_gradients_and_an_infinite_rms_is_null(capsys):
+    out = run_json(["optimise", "--model", "quarter", "--method", "sqp", "--json"], capsys)
+    assert out["evaluations"] == out["nfev"] == 10 and "exact gradient" in out["method"]
+    assert out["kkt"]["stationarity"] < 1e-6 and "m1 <= upper" in out["active"]
+    argv = ["optimise", "--method", "ga", "--ct", "10", "--pop-size", "10", "--generations", "2", "--json"]
+    code, stdout, err = error_of(argv, capsys)  # tyre damping: the tyre load has no finite RMS
+    res = json.loads(stdout)
+    assert code == 1 and "INFEASIBLE" in err and res["constraints"]["tyre_load_ratio"]["rms"] is None
+    assert res["max_violation"] is None and res["rms"]["tyre_load_ratio"] is None
+
+
 def test_optimise_limit_adds_to_eq33_and_never_drops_the_tyre_limit(capsys):
     out = run_json(["optimise", "--method", "sqp", "--json", "--limit", "suspension_travel=0.007"], capsys)
     assert out["constraints"]["tyre_load_ratio"]["limit"] == 0.5  # eq. 33's a stays
@@ -201,7 +212,7 @@ def test_simulate_model_quarter_equals_simulate_and_full_car_on_one_track_does_n
         ),
         (["optimise", "--model", "half", "--method", "sqp"], "--vary: give at least one parameter"),
         (
-            ["optimise", "--model", "quarter", "--method", "sqp", "--objective", "paper"],
+            ["optimise", "--model", "half", "--method", "sqp", "--vary", "csf=1:2", "--objective", "paper"],
             "apply to the paper's quarter car",
         ),
         (

@@ -110,3 +110,35 @@ def test_tyre_damping_objective_that_is_infinite_is_refused():
     bus = Vehicle.default("quarter").replace(ct=1000.0)
     with pytest.raises(ValueError, match="no stationary RMS"):
         optimise_model(bus, {"k1": (5e3, 2e4)}, objective="tyre_load_ratio", q=8e-4, speed=20.0)
+
+
+def test_quarter_sqp_exact_gradients_agree_with_central_differences_and_report_kkt():
+    kw = QO.arguments(QO.Problem())
+    exact = optimise_model(Vehicle.default("quarter"), **kw)
+    central = optimise_model(Vehicle.default("quarter"), **kw, gradient="central")
+    assert exact.method == "sqp (scaled, exact gradient)" and exact.evaluations == 10
+    assert central.method == "sqp (scaled, central gradient)" and central.evaluations > 10
+    for k in exact.varied:
+        assert exact.parameters[k] == pytest.approx(central.parameters[k], rel=1e-6), k
+    assert exact.kkt["stationarity"] < 1e-9 and central.kkt["stationarity"] < 1e-6
+    assert set(exact.active) == {"m1 <= upper", "m2 >= lower", "cs >= lower", "k1 >= lower", "k2 >= lower"}
+    # a bus (tyre damping) has no closed form: finite differences, chosen automatically
+    bus = optimise_model(
+        Vehicle.default("quarter").replace(ct=100.0), {"cs": (800, 3000)}, q=8e-4, speed=20.0
+    )
+    assert bus.method == "sqp (scaled, central gradient)"
+    with pytest.raises(ValueError, match="no symbolic RMS gradient"):
+        optimise_model(Vehicle.default("half"), {"csf": (500, 6000)}, q=8e-4, speed=20.0, gradient="exact")
+
+
+def test_half_car_kkt_report_names_the_binding_limit():
+    r = optimise_model(
+        Vehicle.default("half"),
+        {"csf": (500.0, 8000.0), "csr": (500.0, 8000.0)},
+        limits={"suspension_travel_front": 0.006},
+        q=8e-4,
+        speed=20.0,
+    )
+    assert r.feasible and r.kkt["stationarity"] < 1e-4
+    binding = r.constraints["suspension_travel_front"]["rms"] >= 0.006 * (1 - 1e-6)
+    assert ("suspension_travel_front <= limit" in r.active) == binding

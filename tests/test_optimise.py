@@ -155,4 +155,4 @@ def test_infeasible_result_is_not_reported_active_or_stationary(capsys):
 
 def test_feasible_result_reports_zero_violation(exact):
     r = O.sqp(exact)
-    assert r.feasible and r.as_dict()["feasible"] is True and r.kkt["max_violation"] == 0.0
+    assert r.feasible and r.kkt["max_violation"] == 0.0

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from qcar_sym import models
 from qcar_sym.analysis import rms as QR
 from qcar_sym.analysis import road_rms as RR
+from qcar_sym.errors import InputError
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.vehicle import Vehicle
 
@@ -20,9 +21,37 @@ Q = 8.0e-4  # m^2/s
 def test_quarter_car_generic_rms_equals_the_symbolic_closed_form(f):
     car = QuarterCar(*(x * y for x, y in zip((200.0, 33.0, 1600.0, 9000.0, 2e5), f, strict=True)))
     closed = QR.rms(car, Q)
-    ours = RR.rms(Vehicle.from_mapping("quarter", car.as_dict()), Q, speed=30.0)
-    for k, v in closed.items():
+    vehicle = Vehicle.from_mapping("quarter", car.as_dict())
+    ours = RR.rms(vehicle, Q, speed=30.0, closed_form=False)  # the general Lyapunov route
+    fast = RR.rms(vehicle, Q, speed=30.0)  # chosen automatically: the closed form itself
+    batch = RR.rms_batch("quarter", car.as_dict(), Q, 30.0, closed_form=False)[0]
+    for j, (k, v) in enumerate(closed.items()):
         assert ours[k].value == pytest.approx(v, rel=1e-9)
+        assert batch[j] == pytest.approx(v, rel=1e-9)
+        assert fast[k].value == v
+
+
+def test_quarter_fast_path_only_where_the_closed_form_holds_and_its_gradient_is_exact():
+    v = Vehicle.default("quarter")
+    fast = RR.rms_batch("quarter", {"cs": np.array([1600.0, 2500.0])}, Q, 40.0)
+    assert np.array_equal(fast[0], QR.rms_batch(*QuarterCar.paper().as_tuple(), Q))
+    damped = RR.rms(v.replace(ct=50.0), Q, 40.0)  # tyre damping: the general route, tyre load infinite
+    assert damped["tyre_load_ratio"].value is None and damped["body_acc"].value > 0
+    assert not RR.symbolic_gradient("quarter", {}, ["ct"], ["body_acc"])
+    assert not RR.symbolic_gradient("quarter", {}, ["cs"], ["wheel_acc"])
+    with pytest.raises(InputError, match="no symbolic RMS gradient"):
+        RR.rms_and_gradient("half", {}, Q, ["body_acc"], ["csf"])
+    with pytest.raises(InputError, match="needs a closed form"):
+        RR.rms_batch("half", {}, Q, 40.0, variant="paper")
+    wrt, outs = ["k1", "cs", "m2"], ["tyre_load_ratio", "body_acc"]
+    p = {"m1": 250.0, "m2": 40.0, "cs": 1300.0, "k1": 12000.0, "k2": 1.8e5}
+    f, d = RR.rms_and_gradient("quarter", p, Q, outs, wrt)
+    assert f.shape == (1, 2) and d.shape == (1, 2, 3)
+    for i, n in enumerate(wrt):  # central differences of the general (Lyapunov) route
+        h = 1e-6 * p[n]
+        up = RR.rms_batch("quarter", {**p, n: p[n] + h}, Q, 40.0, outputs=outs, closed_form=False)[0]
+        dn = RR.rms_batch("quarter", {**p, n: p[n] - h}, Q, 40.0, outputs=outs, closed_form=False)[0]
+        assert d[0, :, i] == pytest.approx((up - dn) / (2 * h), rel=1e-5)
 
 
 @pytest.mark.parametrize("model", ["quarter-seat", "half", "full"])

@@ -19,6 +19,13 @@ part ``-sum_j Er_j (r(t) - r(t - tau_j))`` is added in closed form as well.
 :func:`rms` evaluates one design with SciPy (Lyapunov, Sylvester, expm);
 :func:`rms_batch` many designs at once in the eigenbasis of A (one batched
 ``numpy.linalg.eig``); :func:`rms_by_quadrature` is the frequency-domain cross-check.
+
+Fast path: a model with a symbolic closed-form RMS (the quarter car without tyre damping:
+the lambdified Lyapunov solution of :mod:`qcar_sym.kernels.rms`, one wheel, so no delay)
+is evaluated by it, chosen automatically (``closed_form=False`` forces the general
+route); :func:`rms_and_gradient` gives its RMS with the exact parameter gradient, and
+:func:`symbolic_gradient` says whether a design has one.  Only the closed form knows
+the RMS variants a higher tier registers (``"paper"``, eq. 29-31 as printed).
 """
 
 from __future__ import annotations
@@ -37,9 +44,89 @@ from qcar_sym.models.vehicle import Vehicle, check_model_arrays
 from .lti import LinearModel, linear_model
 from .rms import GRAVITY
 
-__all__ = ["TRACKS", "RMSValue", "contact_groups", "rms", "rms_batch", "rms_by_quadrature"]
+__all__ = [
+    "TRACKS",
+    "RMSValue",
+    "contact_groups",
+    "rms",
+    "rms_and_gradient",
+    "rms_batch",
+    "rms_by_quadrature",
+    "symbolic_gradient",
+]
 
 TRACKS = ("independent", "correlated")
+#: Models with a symbolic closed-form RMS: name -> (its parameters in the kernels' order,
+#: its outputs, the parameter that must be zero for it: tyre damping).
+_CLOSED_FORM = {
+    "quarter": (("m1", "m2", "cs", "k1", "k2"), ("body_acc", "suspension_travel", "tyre_load_ratio"), "ct")
+}
+
+
+def _closed_form(m, values: dict, outputs) -> bool:
+    """True where the closed form covers the model, every design (``values``: name -> array
+    or float) and every output asked for."""
+    spec = _CLOSED_FORM.get(m.name)
+    if spec is None:
+        return False
+    _, known, zero = spec
+    return all(o in known for o in outputs) and not np.any(np.asarray(values.get(zero, 0.0)) != 0)
+
+
+def symbolic_gradient(model, values: dict, vary, outputs) -> bool:
+    """Whether the RMS of ``outputs`` has an exact gradient kernel with respect to the
+    parameters ``vary`` at the designs ``values`` (name -> value; missing: defaults).
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.road_rms import symbolic_gradient
+    >>> symbolic_gradient("quarter", {}, ["cs", "k1"], ["body_acc", "tyre_load_ratio"])
+    True
+    >>> symbolic_gradient("quarter", {"ct": 100.0}, ["cs"], ["body_acc"]), symbolic_gradient("half", {}, ["csf"], ["body_acc"])
+    (False, False)
+    """
+    m = get_model(model)
+    full = {p.name: p.default for p in m.parameters}
+    full.update(values)
+    return _closed_form(m, full, outputs) and all(n in _CLOSED_FORM[m.name][0] for n in vary)
+
+
+def rms_and_gradient(
+    model, params: dict, q, outputs, wrt, variant: str = "exact", g: float = GRAVITY
+) -> tuple[np.ndarray, np.ndarray]:
+    """RMS of ``outputs`` (N, no) and its exact gradient (N, no, len(wrt)) by the symbolic
+    kernel (:func:`qcar_sym.kernels.rms.rms_and_gradient`); units: each output's per the
+    SI unit of each parameter.
+
+    ``params``: name -> array (N,) or float (missing: the model's defaults; all floats:
+    one design, N = 1, evaluated by NumPy's scalar arithmetic); ``q`` the
+    white road-velocity intensity [m^2/s]; ``variant`` ``"exact"`` or a registered one.
+    :class:`~qcar_sym.errors.InputError` where :func:`symbolic_gradient` is False.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from qcar_sym.analysis.road_rms import rms_and_gradient, rms_batch
+    >>> v, d = rms_and_gradient("quarter", {"cs": np.array([1600.0])}, 8e-4, ["body_acc"], ["cs", "k1"])
+    >>> v.shape, d.shape, bool(np.allclose(v, rms_batch("quarter", {}, 8e-4, 40.0, outputs=["body_acc"])))
+    ((1, 1), (1, 1, 2), True)
+    """
+    from qcar_sym.kernels.rms import rms_and_gradient as kernel
+
+    m = get_model(model)
+    if not symbolic_gradient(m, params, wrt, outputs):
+        raise InputError(f"model {m.name!r} has no symbolic RMS gradient for these parameters and outputs")
+    names, known, _ = _CLOSED_FORM[m.name]
+    vals = np.broadcast_arrays(*check_model_arrays(m, params))
+    if vals[0].ndim == 0:  # one design: NumPy's scalar arithmetic, as a scalar caller gets it
+        values = {k: np.float64(v) for k, v in zip(m.parameter_names, vals, strict=True)}
+    else:
+        values = dict(zip(m.parameter_names, (v.ravel() for v in vals), strict=True))
+    f, jac = kernel(variant)(*(values[n] for n in names), _check_q(q), g)
+    f, jac = np.atleast_2d(f), jac.reshape(-1, *jac.shape[-2:])
+    rows = [known.index(o) for o in outputs]
+    cols = [names.index(n) for n in wrt]
+    return f[:, rows], jac[:, rows, :][:, :, cols]
 
 
 @dataclass(frozen=True)
@@ -100,6 +187,8 @@ def rms(
     tracks: str = "independent",
     outputs=None,
     g: float = GRAVITY,
+    *,
+    closed_form: bool = True,
 ) -> dict[str, RMSValue]:
     """Exact RMS of ``outputs`` (default ``model.rms_outputs``) for one design.
 
@@ -113,6 +202,13 @@ def rms(
         Vehicle speed V [m/s] (sets the wheelbase delay).
     tracks
         ``"independent"`` (left and right profiles uncorrelated) or ``"correlated"``.
+    outputs
+        Output names (default ``model.rms_outputs``).
+    g
+        Gravity [m/s^2].
+    closed_form
+        Use the model's symbolic closed form where it has one (module docstring);
+        ``False``: the general Lyapunov route.
 
     Examples
     --------
@@ -128,6 +224,18 @@ def rms(
     m = vehicle.model
     q = _check_q(q)
     names = m.rms_outputs if outputs is None else tuple(outputs)
+    if closed_form and _closed_form(m, vehicle.as_dict(), names):
+        contact_groups(m, vehicle.as_dict(), speed, tracks)  # the same checks of speed and tracks
+        vals = rms_batch(m, vehicle.as_dict(), q, speed, tracks, names, g)[0]
+        return {n: RMSValue(n, m.output(n).unit, float(v)) for n, v in zip(names, vals, strict=True)}
+    return _lyapunov_rms(vehicle, q, speed, tracks, names, g)
+
+
+def _lyapunov_rms(
+    vehicle: Vehicle, q: float, speed: float, tracks: str, names, g: float
+) -> dict[str, RMSValue]:
+    """:func:`rms` by the general route: Lyapunov, Sylvester and expm (SciPy)."""
+    m = vehicle.model
     lm = linear_model(vehicle, g)
     if not lm.asymptotically_stable:
         raise InputError("the car is not asymptotically stable (zero damping?): an RMS needs damping > 0")
@@ -171,19 +279,48 @@ def rms_batch(
     tracks: str = "independent",
     outputs=None,
     g: float = GRAVITY,
+    *,
+    variant: str = "exact",
+    closed_form: bool = True,
 ) -> np.ndarray:
     """Exact RMS of many designs at once: array (N, len(outputs)); infinite ones are ``inf``.
 
     ``params`` maps parameter names to arrays of one shape (N,) (missing names: the
-    model's defaults); ``q`` and ``speed`` are scalars.  One batched eigendecomposition
-    of A replaces the per-design Lyapunov, Sylvester and expm solves of :func:`rms`;
-    the delays vary per design (they depend on a, b).
+    model's defaults); ``q`` [m^2/s] and ``speed`` [m/s] are scalars.  One batched
+    eigendecomposition of A replaces the per-design Lyapunov, Sylvester and expm solves
+    of :func:`rms`; the delays vary per design (they depend on a, b).  A model's closed
+    form is used where it has one (``closed_form``, module docstring); ``variant``
+    (default ``"exact"``) other than exact needs it.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.road_rms import rms_batch
+    >>> r = rms_batch("quarter", {"cs": [1600.0, 2000.0]}, 8.168e-4, 40.0, outputs=["body_acc"])
+    >>> r.shape, round(float(r[0, 0]), 4)
+    ((2, 1), 1.8406)
     """
     m = get_model(model)
     vals = np.broadcast_arrays(*check_model_arrays(m, params))
     vals = [np.atleast_1d(v).ravel() for v in vals]
     q = _check_q(q)
     names = m.rms_outputs if outputs is None else tuple(outputs)
+    values = dict(zip(m.parameter_names, vals, strict=True))
+    if closed_form and _closed_form(m, values, names):
+        from .rms import rms_batch as closed
+
+        contact_groups(m, {k: float(v[0]) for k, v in values.items()}, float(speed), tracks)  # checks
+        return closed(*(values[n] for n in _CLOSED_FORM[m.name][0]), q, variant, g, outputs=names)
+    if variant != "exact":
+        raise InputError(
+            f"RMS variant {variant!r} needs a closed form (the quarter car without tyre damping); "
+            f"model {m.name!r} here has the exact RMS only"
+        )
+    return _eigenbasis_rms(m, vals, q, speed, tracks, names, g)
+
+
+def _eigenbasis_rms(m, vals: list, q: float, speed, tracks: str, names, g: float) -> np.ndarray:
+    """:func:`rms_batch` by the general route: one batched eigendecomposition of A."""
+    values = dict(zip(m.parameter_names, vals, strict=True))
     Mm, Cm, Km, Fm, Gk, Gc = KM.matrices(m)(*vals)
     R = KM.output_rows(m, names)(*vals, g)
     N, n = Mm.shape[0], Mm.shape[1]
@@ -205,7 +342,6 @@ def rms_batch(
     Bt = np.linalg.solve(V, Bw.astype(complex))  # (N, 2n, m_r)
     ct = Cx @ V  # (N, no, 2n)
     den = lam[:, :, None] + lam[:, None, :]
-    values = dict(zip(m.parameter_names, vals, strict=True))
     xs = np.stack([sum(f * values[p] for p, f in r.position) + 0 * vals[0] for r in m.roads], axis=1)
     front = xs.max(axis=1, keepdims=True)
     tau_all = (front - xs) / float(speed)

@@ -70,45 +70,50 @@ def add_optimise_options(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _paper_quarter_problem():
-    """The eq. 33 box and limits of the paper for ``--model quarter`` without ``--vary``."""
-    from qcar_sym.paper.optimise import BOUNDS, LIMITS
+def _eq33_problem(args, q: float) -> dict:
+    """The paper's eq. 33 problem for the quarter car without ``--vary`` (its box, limits a
+    and b, start and normalisation, passed in from the paper here, at the command line,
+    not by the core); ``--limit`` adds to the limits (on a limited output: its value)."""
+    from qcar_sym.paper.optimise import Problem, arguments
 
-    return dict(BOUNDS), {"tyre_load_ratio": LIMITS["a"], "suspension_travel": LIMITS["b"]}
+    kw = arguments(Problem(objective=args.objective, constraints=args.constraints, q=q))
+    if args.method == "ga":
+        kw["norm"] = 1.0  # the GA compares raw objectives
+    kw["limits"] = {**kw["limits"], **dict(args.limit)}
+    kw["speed"] = args.speed
+    return kw
 
 
 def run_optimise(args, q: float) -> int:
-    """The generic ``optimise`` (exit 1 when no feasible design is found)."""
+    """``optimise`` with or without ``--model`` (exit 1 when no feasible design is found)."""
     from qcar_sym.design.model_optimise import optimise_model
 
-    if args.objective != "exact" or args.constraints != "exact":
-        raise InputError("--objective/--constraints paper apply to the paper's quarter car without --model")
     vehicle = vehicle_from_args(args)
-    vary = dict(args.vary)
-    limits = dict(args.limit)
-    if not vary:
-        if vehicle.model.name != "quarter":
-            raise InputError(
-                f"--vary: give at least one parameter of model {vehicle.model.name!r} to optimise, NAME=LO:HI"
-            )
-        vary, paper_limits = _paper_quarter_problem()
-        limits = {**paper_limits, **limits}  # --limit adds to eq. 33 (on the same output: its value)
+    variants = (args.objective, args.constraints)
+    if variants != ("exact", "exact") and vehicle.model.name != "quarter":
+        raise InputError("--objective/--constraints paper apply to the paper's quarter car only")
     if args.method == "sqp" and args.seed is not None:
         raise InputError("--seed applies to --method ga only (SQP is deterministic)")
+    if args.vary:
+        kw = {"vary": dict(args.vary), "limits": dict(args.limit), "q": q, "speed": args.speed}
+        kw.update(objective=args.objective_output, variants=variants)
+    elif vehicle.model.name == "quarter":
+        kw = _eq33_problem(args, q)
+        kw["objective"] = args.objective_output or kw["objective"]
+    else:
+        raise InputError(
+            f"--vary: give at least one parameter of model {vehicle.model.name!r} to optimise, NAME=LO:HI"
+        )
     res = optimise_model(
         vehicle,
-        vary,
-        args.objective_output,
-        limits,
-        q=q,
-        speed=args.speed,
+        **kw,
         tracks=args.tracks,
         method=args.method,
         seed=1 if args.seed is None else args.seed,
         pop_size=args.pop_size,
         n_gen=args.generations,
     )
-    out = _model_object(res, vehicle, vary, q, args)
+    out = _model_object(res, vehicle, kw["vary"], q, args)
     if args.json:
         print(json.dumps(out, indent=2))
     else:
@@ -129,7 +134,7 @@ def run_optimise(args, q: float) -> int:
 
 
 def _model_object(res, vehicle, vary: dict, q: float, args) -> dict:
-    """The JSON object (:mod:`qcar_sym.cli._optimise_json`) of a generic run."""
+    """The JSON object (:mod:`qcar_sym.cli._optimise_json`) of a run."""
     from ._optimise_json import optimise_object, rms_at
 
     best = vehicle.replace(**res.parameters)
@@ -137,8 +142,8 @@ def _model_object(res, vehicle, vary: dict, q: float, args) -> dict:
         vehicle.model,
         res.constraints,
         {
-            "objective": "exact",
-            "constraints": "exact",
+            "objective": args.objective,
+            "constraints": args.constraints,
             "q_m2_s": q,
             "speed_m_s": args.speed,
             "tracks": args.tracks,
@@ -156,8 +161,11 @@ def _model_object(res, vehicle, vary: dict, q: float, args) -> dict:
         history_length=len(res.history),
         nit=res.iterations,
         nfev=res.evaluations,
+        njev=res.njev,
         iterations=res.iterations,
         evaluations=res.evaluations,
+        active=res.active,
+        kkt=res.kkt,
     )
 
 

@@ -12,6 +12,8 @@ otherwise); ``x`` holds the varied parameters, ``parameters`` every parameter of
 
 from __future__ import annotations
 
+import math
+
 from ..errors import InputError
 
 __all__ = ["KEYS", "PROBLEM_KEYS", "margin_name", "optimise_object", "rms_at"]
@@ -91,6 +93,7 @@ def optimise_object(model, constraints: dict, problem: dict, **fields) -> dict:
     ``model`` is the model (its name and the objective's unit are read from it);
     ``constraints`` ``{output: {"rms", "limit"}}`` ([output unit]) gives ``constraints``,
     ``constraint_margins`` and ``max_violation`` (largest margin, 0 when all are <= 0);
+    a number that is not finite is ``null``;
     ``problem`` the keys of :data:`PROBLEM_KEYS`.  ``objective_value`` sets ``objective``
     too, and ``objective_m_s2`` when the objective's output is in m/s^2.
 
@@ -120,4 +123,16 @@ def optimise_object(model, constraints: dict, problem: dict, **fields) -> dict:
     out["constraint_margins"] = margins
     out["max_violation"] = float(max(0.0, *margins.values())) if margins else 0.0
     out["problem"] = {k: problem.get(k) for k in PROBLEM_KEYS}
-    return out
+    return _nulls(out)
+
+
+def _nulls(obj):
+    """``obj`` with every non-finite float ``null`` (an RMS infinite on a white-velocity road,
+    as with tyre damping, and the margins computed from it; JSON has no infinity)."""
+    if isinstance(obj, dict):
+        return {k: _nulls(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_nulls(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj

@@ -13,13 +13,9 @@ stderr; the JSON, or the text, of the least-infeasible design is still printed).
 
 from __future__ import annotations
 
-import json
-import sys
-
 from ..errors import InputError
 from ._model_commands import add_optimise_options, run_optimise
-from ._model_options import uses_model_path
-from .common import MAX_SEED, check_finite, choice, int_in_range, positive, seed_type
+from .common import MAX_SEED, choice, int_in_range, positive, seed_type
 
 ORDER = 40
 
@@ -41,88 +37,7 @@ def run(args) -> int:
             f"--road-coefficient {args.road_coefficient:g} and --speed {args.speed:g} give q = pi R V = {q:g} "
             "m^2/s, out of range: q must be > 0 and finite"
         )
-    if uses_model_path(args) or args.vary or args.limit or args.params is not None or args.objective_output:
-        return run_optimise(args, q)
-    if args.method == "sqp" and args.seed is not None:  # before the problem is built
-        raise InputError("--seed applies to --method ga only (SQP is deterministic)")
-    from qcar_sym.paper.optimise import Problem, ga, sqp
-
-    problem = Problem(objective=args.objective, constraints=args.constraints, q=q)
-    if args.method == "sqp":
-        res = sqp(problem)
-    else:
-        res = ga(
-            problem,
-            seed=1 if args.seed is None else args.seed,
-            pop_size=args.pop_size,
-            n_gen=args.generations,
-        )
-    out = _paper_object(res, problem, args)
-    check_finite(out)
-    if args.json:
-        print(json.dumps(out, indent=2))
-    else:
-        print(f"{res.method}: {res.message}")
-        for name, v in res.x.items():
-            print(f"  {name:<3} = {v:.6g}")
-        print(f"  objective = {res.objective:.6g} m/s^2, history length {len(res.history)}")
-    if not res.feasible:
-        worst = max(res.constraints, key=res.constraints.get)
-        line = (
-            f"INFEASIBLE: no feasible design found in the eq. 33 box ({worst} = "
-            f"{res.constraints[worst]:+.3g} > 0 at the design above)"
-        )
-        print(line, file=sys.stderr if args.json else sys.stdout)  # stdout stays one JSON object
-        return 1
-    return 0
-
-
-def _paper_object(res, problem, args) -> dict:
-    """The JSON object (:mod:`qcar_sym.cli._optimise_json`) of an eq. 32-33 run."""
-    from qcar_sym.kernels.rms import rms_and_gradient
-    from qcar_sym.models.symbols import PARAMETERS
-    from qcar_sym.models.vehicle import Vehicle
-    from qcar_sym.paper.optimise import BOUNDS
-
-    from ._optimise_json import optimise_object
-
-    vehicle = Vehicle.default("quarter")
-    p = [res.x[n] for n in PARAMETERS]
-    cv = rms_and_gradient(problem.constraints)(*p, problem.q, problem.g)[0]  # the kernel of the run
-    constraints = {
-        "tyre_load_ratio": {"rms": cv[2], "limit": problem.a},
-        "suspension_travel": {"rms": cv[1], "limit": problem.b},
-    }
-    d = res.as_dict()
-    return optimise_object(
-        vehicle.model,
-        constraints,
-        {
-            "objective": args.objective,
-            "constraints": args.constraints,
-            "q_m2_s": problem.q,
-            "speed_m_s": args.speed,
-            "tracks": "independent",
-        },
-        method=res.method,
-        x=res.x,
-        parameters={**vehicle.as_dict(), **res.x},
-        varied={n: list(BOUNDS[n]) for n in PARAMETERS},
-        objective_value=res.objective,
-        objective_output="body_acc",
-        rms=d["rms"],
-        feasible=res.feasible,
-        success=res.success,
-        message=res.message,
-        history_length=len(res.history),
-        nit=res.nit,
-        nfev=res.nfev,
-        njev=res.njev,
-        iterations=res.nit,
-        evaluations=res.nfev,
-        active=res.active,
-        kkt=res.kkt,
-    )
+    return run_optimise(args, q)
 
 
 def register(sub) -> None:

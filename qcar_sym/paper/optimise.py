@@ -1,17 +1,18 @@
-"""Design optimisation of eq. 32-33: minimise RMS body acceleration under RMS constraints.
+"""Design optimisation of eq. 32-33 as the paper poses it, handed to the generic optimiser.
 
 Design variables are the five parameters (:data:`qcar_sym.models.symbols.PARAMETERS` order,
 SI).  Constraints (eq. 33): RMS dynamic tyre load / static weight <= a = 0.5, RMS
-suspension working space <= b = 0.05 m, and the printed bounds.  :func:`sqp` runs
-``scipy.optimize.minimize(method="SLSQP")`` on variables scaled to [0, 1] with the exact
-SymPy gradients (:mod:`qcar_sym.kernels.rms`); :func:`ga` runs pymoo's GA (seeded).
-Both record a convergence history.  The objective and the constraints can each be the
-exact RMS or the paper's printed formula (``"exact"`` / ``"paper"``).
+suspension working space <= b = 0.05 m, and the printed bounds.  :class:`Problem` holds
+them (and the RMS variants: the exact RMS or eq. 29-31 as printed, ``"exact"`` /
+``"paper"``; the eq. 32 objective as printed is ``objective="paper"``);
+:func:`arguments` turns it into the arguments of
+:func:`qcar_sym.design.model_optimise.optimise_model`, which :func:`sqp` (SLSQP on
+variables scaled to [0, 1], exact SymPy gradients, KKT report) and :func:`ga` (pymoo,
+seeded) call.  Both record a convergence history.
 """
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,7 +23,7 @@ from qcar_sym.models.symbols import PARAMETERS
 
 from . import printed_rms as paper_rms
 
-__all__ = ["BOUNDS", "FEASIBILITY_TOL", "LIMITS", "Problem", "Result", "ga", "kkt", "sqp"]
+__all__ = ["BOUNDS", "FEASIBILITY_TOL", "LIMITS", "Problem", "Result", "arguments", "ga", "sqp"]
 
 #: Eq. 33 bounds as printed, [lower, upper] per parameter (SI), in the symbol table's
 #: order (:data:`qcar_sym.models.symbols.PARAMETERS`, the order of ``x`` and of every kernel).
@@ -90,30 +91,6 @@ class Problem:
         dc = cj[..., [2, 1], :] / lim[:, None]
         return fv[..., 0], c, fj[..., 0, :], dc
 
-    def value_kernels(self):
-        """``(objective, constraints)``: functions of p (..., 5) giving the objective (...,)
-        and the constraints (..., 2) of :meth:`evaluate` without gradients.
-
-        They evaluate the values-only kernels (:func:`qcar_sym.kernels.rms.rms`), each only
-        the outputs it needs (SLSQP's finite differences call them separately).
-        """
-        from qcar_sym.kernels.rms import rms
-
-        f_obj = rms(self.objective, ("body_acc",))
-        f_con = rms(self.constraints, ("tyre_load_ratio", "suspension_travel"))
-        lim = np.array([self.a, self.b])
-        q, g = self.q, self.g
-
-        def objective(p):
-            p = np.asarray(p, dtype=float)
-            return f_obj(*np.moveaxis(p, -1, 0), q, g)[..., 0]
-
-        def constraints(p):
-            p = np.asarray(p, dtype=float)
-            return f_con(*np.moveaxis(p, -1, 0), q, g) / lim - 1.0
-
-        return objective, constraints
-
     def rms(self, p) -> dict[str, float]:
         """Exact RMS of all three outputs at one design (for reporting)."""
         from qcar_sym.analysis.rms import rms_batch
@@ -150,77 +127,66 @@ class Result:
         """Every scaled constraint ``sigma / limit - 1`` is <= :data:`FEASIBILITY_TOL`."""
         return bool(max(self.constraints.values()) <= FEASIBILITY_TOL)
 
-    def as_dict(self) -> dict:
-        """JSON-ready dict (the CLI's ``optimise --json``); ``feasible`` see :attr:`feasible`."""
-        return {
-            "method": self.method,
-            "x": self.x,
-            "objective": self.objective,
-            "constraints": self.constraints,
-            # the unit-suffixed names of ``analyse --json`` are added beside the old ones
-            # (JSON keys are a public contract: add, never rename)
-            "rms": {
-                **self.rms,
-                "body_acc_m_s2": self.rms["body_acc"],
-                "suspension_travel_m": self.rms["suspension_travel"],
-            },
-            "objective_m_s2": self.objective,
-            "parameters": dict(self.x),
-            "history_length": len(self.history),
-            "nit": self.nit,
-            "nfev": self.nfev,
-            "njev": self.njev,
-            "success": self.success,
-            "feasible": self.feasible,
-            "message": self.message,
-            "active": self.active,
-            "kkt": self.kkt,
-        }
+
+#: The eq. 33 letter of each limited output, in the order of :attr:`Result.constraints`.
+_LETTERS = {"tyre_load_ratio": "a", "suspension_travel": "b"}
 
 
-def _constraint_dict(c) -> dict[str, float]:
-    return {"tyre_load_ratio/a - 1": float(c[0]), "suspension_travel/b - 1": float(c[1])}
+def arguments(problem: Problem, x0=None) -> dict:
+    """Keyword arguments of :func:`qcar_sym.design.model_optimise.optimise_model` for the
+    quarter car on ``problem``: the bounds, the limits a and b, the RMS variants, q and g,
+    the start ``x0`` (SI, default the middle of the bounds) and the objective's
+    normalisation ``sqrt(q_paper / q)`` (exactly 1 on the paper's road).
 
+    Every RMS is proportional to sqrt(q): SLSQP sees the objective normalised to the
+    paper's road, so its tolerances, and the optimum, do not depend on R V until a
+    constraint binds (at q -> 0 the raw objective is ~ 0).
 
-def kkt(problem: Problem, p, tol: float = 1e-6) -> tuple[list[str], dict]:
-    """Active set and a KKT check at p (scaled variables, non-negative least squares).
-
-    Active: bounds within ``tol`` of the box (in [0, 1] scaled variables) and constraints
-    with ``|c| <= tol`` (``c = sigma / limit - 1``, relative to the limit); a violated
-    constraint (``c > tol``) is not active but counted in ``max_violation``.
-    Returns ``(active, {"multipliers": {...}, "stationarity": r, "max_violation": v})``
-    with r the norm of ``grad f + sum(lambda_i grad g_i)`` over the norm of ``grad f``
-    (0 at a KKT point; meaningful only when v <= tol) and ``v = max(c, 0)`` over the two
-    constraints, scaled (a fraction of the limit, e.g. 3.8 = 380 % above a).
+    Examples
+    --------
+    >>> from qcar_sym.paper.optimise import Problem, arguments
+    >>> kw = arguments(Problem(objective="paper"))
+    >>> kw["limits"], kw["variants"], kw["norm"], kw["x0"]["m1"]
+    ({'tyre_load_ratio': 0.5, 'suspension_travel': 0.05}, ('paper', 'exact'), 1.0, 175.0)
     """
-    from scipy.optimize import nnls
-
     lo, hi = problem.lower, problem.upper
-    span = hi - lo
-    z = (np.asarray(p, dtype=float) - lo) / span
-    f, c, df, dc = problem.evaluate(p)
-    gf = df * span
-    names, cols = [], []
-    for i, n in enumerate(PARAMETERS):
-        if z[i] <= tol:
-            names.append(f"{n} >= lower")
-            cols.append(-np.eye(5)[i])
-        elif z[i] >= 1 - tol:
-            names.append(f"{n} <= upper")
-            cols.append(np.eye(5)[i])
-    for j, n in enumerate(("tyre_load_ratio <= a", "suspension_travel <= b")):
-        if abs(c[j]) <= tol:
-            names.append(n)
-            cols.append(dc[j] * span)
-    if cols:
-        lam, res = nnls(np.array(cols).T, -gf)
-    else:
-        lam, res = np.zeros(0), float(np.linalg.norm(gf))
-    return names, {
-        "multipliers": {n: float(v) for n, v in zip(names, lam, strict=True)},
-        "stationarity": float(res / max(np.linalg.norm(gf), 1e-300)),
-        "max_violation": float(max(np.max(c), 0.0)),
+    x0 = 0.5 * (lo + hi) if x0 is None else np.asarray(x0, dtype=float)
+    return {
+        "vary": dict(problem.bounds),
+        "objective": "body_acc",
+        "limits": {"tyre_load_ratio": problem.a, "suspension_travel": problem.b},
+        "q": problem.q,
+        "speed": paper_rms.PAPER_SPEED,  # one wheel: the speed sets no delay
+        "g": problem.g,
+        "variants": (problem.objective, problem.constraints),
+        "x0": {n: float(v) for n, v in zip(PARAMETERS, x0, strict=True)},
+        "norm": float(np.sqrt(paper_rms.paper_intensity() / problem.q)),
+        "ftol": 1e-12,
     }
+
+
+def _result(problem: Problem, r, method: str, message: str, success: bool) -> Result:
+    """The generic optimum ``r`` in the paper's terms (eq. 33 margins, the letters a and b)."""
+    x = {n: r.parameters[n] for n in PARAMETERS}
+    margins = {f"{k}/{_LETTERS[k]} - 1": c["rms"] / c["limit"] - 1.0 for k, c in r.constraints.items()}
+    rename = {f"{k} <= limit": f"{k} <= {letter}" for k, letter in _LETTERS.items()}
+    kkt = dict(r.kkt, multipliers={rename.get(k, k): v for k, v in r.kkt["multipliers"].items()})
+    return Result(
+        method=method,
+        x=x,
+        objective=r.objective_value,
+        constraints=margins,
+        rms=problem.rms([x[n] for n in PARAMETERS]),
+        history=r.history,
+        nit=r.iterations,
+        nfev=r.evaluations,
+        njev=r.njev,
+        success=success,
+        message=message,
+        seconds=r.seconds,
+        active=[rename.get(a, a) for a in r.active],
+        kkt=kkt,
+    )
 
 
 def sqp(
@@ -230,94 +196,37 @@ def sqp(
     scaled: bool = True,
     gradient: str = "exact",
     maxiter: int = 200,
-    ftol: float = 1e-12,
 ) -> Result:
-    """SLSQP on eq. 32-33 (``scipy.optimize.minimize``).
+    """SLSQP on eq. 32-33 (:func:`qcar_sym.design.model_optimise.optimise_model`).
 
     ``x0`` in SI, default the middle of the bounds (SLSQP clips a start outside them);
     ``scaled``: variables mapped to [0, 1] (``False``: raw SI variables, which stalls);
     ``gradient``: ``"exact"`` (lambdified SymPy) or ``"fd"`` (SLSQP's finite differences,
-    on the values-only kernels of :meth:`Problem.value_kernels`).
+    on the values-only kernels).
+
+    Examples
+    --------
+    >>> from qcar_sym.paper.optimise import Problem, sqp
+    >>> r = sqp(Problem())
+    >>> r.method, r.nfev, round(r.objective, 4), r.active[0], r.kkt["stationarity"] < 1e-6
+    ('sqp (scaled, exact gradient)', 10, 1.8261, 'm1 <= upper', True)
     """
-    from scipy.optimize import minimize
+    from qcar_sym.design.model_optimise import optimise_model
+    from qcar_sym.models.vehicle import Vehicle
 
     if gradient not in ("exact", "fd"):
         raise InputError(f"gradient = {gradient!r} is unknown: gradient must be exact or fd")
-    lo, hi = problem.lower, problem.upper
-    span = hi - lo if scaled else np.ones(5)
-    shift = lo if scaled else np.zeros(5)
-    x0 = 0.5 * (lo + hi) if x0 is None else np.asarray(x0, dtype=float)
-    to_p = lambda z: shift + span * np.asarray(z)  # noqa: E731
-    counts = {"f": 0, "g": 0}
-    # Every RMS is proportional to sqrt(q): SLSQP sees the objective normalised to the
-    # paper's road (factor exactly 1 there), so its tolerances, and the optimum, do not
-    # depend on R V until a constraint binds (at q -> 0 the raw objective is ~ 0).
-    norm = float(np.sqrt(paper_rms.paper_intensity() / problem.q))
-
-    if gradient == "exact":
-
-        def value(z):
-            return float(problem.evaluate(to_p(z))[0])
-
-        def cfun(z):
-            return -problem.evaluate(to_p(z))[1]
-
-    else:  # finite differences need values only: the values-only kernels, no gradients
-        f_obj, f_con = problem.value_kernels()
-
-        def value(z):
-            return float(f_obj(to_p(z)))
-
-        def cfun(z):
-            return -f_con(to_p(z))
-
-    def fun(z):
-        counts["f"] += 1
-        return value(z) * norm
-
-    def jac(z):
-        counts["g"] += 1
-        return problem.evaluate(to_p(z))[2] * span * norm
-
-    def cjac(z):
-        return -problem.evaluate(to_p(z))[3] * span
-
-    history = [fun((x0 - shift) / span) / norm]
-    counts["f"] = 0
-    cons = {"type": "ineq", "fun": cfun}
-    if gradient == "exact":
-        cons["jac"] = cjac
-    t0 = time.perf_counter()
-    res = minimize(
-        fun,
-        (x0 - shift) / span,
-        method="SLSQP",
-        jac=jac if gradient == "exact" else None,
-        bounds=list(zip((lo - shift) / span, (hi - shift) / span, strict=True)),
-        constraints=[cons],
-        callback=lambda zk: history.append(value(zk)),
-        options={"maxiter": maxiter, "ftol": ftol},
+    kw = arguments(problem, x0)
+    r = optimise_model(
+        Vehicle.default("quarter"),
+        **kw,
+        method="sqp",
+        gradient="exact" if gradient == "exact" else "slsqp",
+        scaled=scaled,
+        maxiter=maxiter,
     )
-    seconds = time.perf_counter() - t0
-    p = np.clip(to_p(res.x), lo, hi)
-    f, c, _, _ = problem.evaluate(p)
-    active, check = kkt(problem, p)
-    return Result(
-        method=f"sqp ({'scaled' if scaled else 'unscaled'}, {gradient} gradient)",
-        x={n: float(v) for n, v in zip(PARAMETERS, p, strict=True)},
-        objective=float(f),
-        constraints=_constraint_dict(c),
-        rms=problem.rms(p),
-        history=history,
-        nit=int(res.nit),
-        nfev=int(res.nfev),
-        njev=int(res.get("njev", counts["g"])),
-        success=bool(res.success),
-        message=str(res.message),
-        seconds=seconds,
-        active=active,
-        kkt=check,
-    )
+    method = f"sqp ({'scaled' if scaled else 'unscaled'}, {gradient} gradient)"
+    return _result(problem, r, method, r.solver_message, r.converged)
 
 
 def ga(problem: Problem, *, seed: int = 1, pop_size: int = 40, n_gen: int = 60) -> Result:
@@ -326,57 +235,22 @@ def ga(problem: Problem, *, seed: int = 1, pop_size: int = 40, n_gen: int = 60) 
     Constraints are handled by pymoo's feasibility-first comparison; the population is
     evaluated in one vectorised kernel call per generation.  ``seed`` is passed to pymoo,
     which seeds its own draws with it; the history is the best objective per generation.
+
+    Examples
+    --------
+    >>> from qcar_sym.paper.optimise import Problem, ga
+    >>> r = ga(Problem(), seed=1, pop_size=10, n_gen=5)
+    >>> r.method, r.nfev, r.success
+    ('ga (pymoo, pop 10, 5 generations, seed 1)', 50, True)
     """
-    from pymoo.algorithms.soo.nonconvex.ga import GA
-    from pymoo.core.callback import Callback
-    from pymoo.core.problem import Problem as PymooProblem
-    from pymoo.optimize import minimize
+    from qcar_sym.design.model_optimise import optimise_model
+    from qcar_sym.models.vehicle import Vehicle
 
-    for name, v, least in (("pop_size", pop_size, 2), ("n_gen", n_gen, 1)):
-        if int(v) != v or v < least:
-            raise InputError(f"{name} = {v!r} is out of range: {name} must be an integer >= {least}")
-
-    class _P(PymooProblem):
-        def __init__(self):
-            super().__init__(n_var=5, n_obj=1, n_ieq_constr=2, xl=problem.lower, xu=problem.upper)
-
-        def _evaluate(self, x, out, *args, **kwargs):
-            f, c, _, _ = problem.evaluate(x)
-            out["F"] = f[:, None]
-            out["G"] = c
-
-    class _History(Callback):
-        def __init__(self):
-            super().__init__()
-            self.best = []
-
-        def notify(self, algorithm):
-            self.best.append(float(algorithm.opt[0].F[0]))
-
-    cb = _History()
-    t0 = time.perf_counter()
-    res = minimize(
-        _P(), GA(pop_size=int(pop_size)), ("n_gen", int(n_gen)), seed=int(seed), callback=cb, verbose=False
+    kw = arguments(problem)
+    kw["norm"] = 1.0  # the GA compares raw objectives
+    r = optimise_model(
+        Vehicle.default("quarter"), **kw, method="ga", seed=seed, pop_size=pop_size, n_gen=n_gen
     )
-    seconds = time.perf_counter() - t0
-    # no feasible design: pymoo's res.opt is None; its algorithm keeps the least infeasible
-    best = res.opt[0] if res.opt is not None else res.algorithm.opt[0]
-    p = np.asarray(best.X, dtype=float)
-    f, c, _, _ = problem.evaluate(p)
-    active, check = kkt(problem, p, tol=1e-3)
-    return Result(
-        method=f"ga (pymoo, pop {int(pop_size)}, {int(n_gen)} generations, seed {int(seed)})",
-        x={n: float(v) for n, v in zip(PARAMETERS, p, strict=True)},
-        objective=float(f),
-        constraints=_constraint_dict(c),
-        rms=problem.rms(p),
-        history=cb.best,
-        nit=int(res.algorithm.n_gen),
-        nfev=int(res.algorithm.evaluator.n_eval),
-        njev=0,
-        success=bool(np.all(c <= 0)),
-        message="feasible" if np.all(c <= 0) else "no feasible design found (least-infeasible design)",
-        seconds=seconds,
-        active=active,
-        kkt=check,
-    )
+    feasible = all(c["rms"] / c["limit"] - 1.0 <= 0 for c in r.constraints.values())
+    message = "feasible" if feasible else "no feasible design found (least-infeasible design)"
+    return _result(problem, r, r.method, message, feasible)

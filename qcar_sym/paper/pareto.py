@@ -7,8 +7,9 @@ space [m] (:data:`OBJECTIVES` order).
 
 :func:`epsilon_front` sweeps the epsilon-constraint problems
 ``min sigma_acc  s.t.  sigma_tyre <= e2, sigma_fd <= e3, bounds`` -- eq. 32-33 with
-``a = e2``, ``b = e3`` -- with the package's scaled SLSQP and exact gradients
-(:func:`qcar_sym.paper.optimise.sqp`), deterministic.  :func:`nsga2` runs pymoo's NSGA-II
+``a = e2``, ``b = e3`` -- with the generic scaled SLSQP and exact gradients
+(:func:`qcar_sym.paper.optimise.sqp`, which hands the problem to
+:func:`qcar_sym.design.model_optimise.optimise_model`), deterministic.  :func:`nsga2` runs pymoo's NSGA-II
 (seeded) on the same objectives as a cross-check, and :func:`gap_to_front` measures how
 far any design lies above the SQP front (its body acceleration over the SQP minimum at
 the same tyre-load and working-space levels).  :func:`reduced_problem` pins chosen
@@ -47,7 +48,7 @@ OBJECTIVES = ("body_acc", "tyre_load_ratio", "suspension_travel")
 #: Relative width of the interval a pinned parameter is confined to (see :func:`reduced_problem`).
 PIN = 1e-10
 _FEAS = 1e-8  # accepted violation of a scaled constraint (c = sigma / eps - 1)
-_KKT = 1e-6  # accepted KKT stationarity residual (relative, see optimise.kkt)
+_KKT = 1e-6  # accepted KKT stationarity residual (relative, see design.model_optimise.kkt)
 
 
 def _check_problem(problem) -> O.Problem:
@@ -190,7 +191,7 @@ def epsilon_front(problem: O.Problem | None = None, *, n_travel: int = 8, n_tyre
     of the acceleration optimum with travel <= e3.  Each point minimises the body
     acceleration with ``a = e2``, ``b = e3`` (:func:`qcar_sym.paper.optimise.sqp`).  The
     epsilon method gives weakly Pareto-optimal points; every point is checked for
-    feasibility and KKT stationarity (:func:`qcar_sym.paper.optimise.kkt`).
+    feasibility and KKT stationarity (:func:`qcar_sym.design.model_optimise.kkt`).
     """
     problem = _check_problem(problem)
     n_travel = _check_int("n_travel", n_travel, 2)
