@@ -151,6 +151,18 @@ def test_optimise_prints_one_object_whatever_the_flags(extra, capsys):
         assert new["objective"] == pytest.approx(old["objective"], rel=1e-9)
 
 
+@pytest.mark.parametrize("car", [{"m1": 250.0, "k2": 180000.0}, {"cs": 2000.0, "k1": 12000.0, "m2": 38.0}])
+def test_optimise_same_object_with_and_without_model_quarter_at_other_cars(car, capsys):
+    param = [x for k, v in car.items() for x in ("--param", f"{k}={v}")]
+    old = run_json(["optimise", "--method", "sqp", "--json", *param], capsys)
+    new = run_json(["optimise", "--method", "sqp", "--json", "--model", "quarter", *param], capsys)
+    assert old == new  # the eq. 33 problem varies all five: the start design does not enter
+    argv = ["optimise", "--method", "sqp", "--json", "--vary", "cs=1000:3000", "--objective", "paper", *param]
+    vary = run_json(argv, capsys)
+    assert tuple(vary) == tuple(old) and vary["problem"]["objective"] == "paper" and set(vary["x"]) == {"cs"}
+    assert all(vary["parameters"][k] == v for k, v in car.items() if k != "cs")
+
+
 def test_optimise_quarter_sqp_keeps_exact_gradients_and_an_infinite_rms_is_null(capsys):
     out = run_json(["optimise", "--model", "quarter", "--method", "sqp", "--json"], capsys)
     assert out["evaluations"] == out["nfev"] == 10 and "exact gradient" in out["method"]
