@@ -84,7 +84,7 @@ def test_row01_ga_infeasible_prints_least_infeasible_design_and_exits_1(capsys):
     # least infeasible: no better than 20000 random designs of the box
     z = pr.lower + np.random.default_rng(0).uniform(size=(20000, 5)) * (pr.upper - pr.lower)
     _, c, _, _ = pr.evaluate(z)
-    assert max(res["constraints"].values()) <= c.max(axis=1).min()
+    assert max(res["constraint_margins"].values()) <= c.max(axis=1).min()
 
 
 # --- row 2: the SQP optimum does not depend on R V -----------------------------------------
@@ -284,7 +284,7 @@ def test_row09_huge_integer_in_params_file(tmp_path, capsys):
     [
         ("qcar_sym.simulation.simulate.simulate", ["simulate", "--road", "bump"]),
         ("qcar_sym.paper.reproduction.report.rows_in_paper_order", ["reproduce"]),
-        ("qcar_sym.paper.optimise.sqp", ["optimise", "--method", "sqp"]),
+        ("qcar_sym.design.model_optimise.optimise_model", ["optimise", "--method", "sqp"]),
     ],
 )
 def test_row10_ctrl_c_is_one_line_exit_130(target, argv, monkeypatch, capsys, tmp_path):
@@ -485,7 +485,8 @@ def test_row15_optimise_json_has_the_analyse_names_and_keeps_the_old(capsys):
     assert old | {"body_acc_m_s2", "suspension_travel_m"} <= set(res["rms"])
     assert res["rms"]["body_acc_m_s2"] == res["rms"]["body_acc"]
     assert res["rms"]["suspension_travel_m"] == res["rms"]["suspension_travel"]
-    assert res["objective_m_s2"] == res["objective"] and res["parameters"] == res["x"]
+    assert res["objective_m_s2"] == res["objective"] == res["objective_value"]
+    assert {n: res["parameters"][n] for n in res["x"]} == res["x"] and res["parameters"]["ct"] == 0.0
     code, js, _ = error_of(["analyse", "--json"], capsys)
     car = O.Problem().rms([res["x"][n] for n in PARAMETERS])
     assert math.isclose(res["rms"]["body_acc_m_s2"], car["body_acc"])

@@ -122,6 +122,68 @@ def test_optimise_model_quarter_without_vary_is_the_eq33_problem(capsys):
     assert new["feasible"] and set(new["varied"]) == {"m1", "m2", "cs", "k1", "k2"}
 
 
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--model", "quarter"],
+        ["--param", "m1=200"],
+        ["--model", "quarter", "--param", "m1=200"],
+        ["--limit", "suspension_travel=0.01"],
+        ["--objective", "paper"],
+    ],
+)
+def test_optimise_prints_one_object_whatever_the_flags(extra, capsys):
+    from qcar_sym.cli._optimise_json import KEYS, PROBLEM_KEYS
+
+    old = run_json(["optimise", "--method", "sqp", "--json"], capsys)
+    new = run_json(["optimise", "--method", "sqp", "--json", *extra], capsys)
+    assert tuple(old) == tuple(new) == KEYS and tuple(new["problem"]) == PROBLEM_KEYS
+    for o in (old, new):
+        assert o["objective"] == o["objective_value"] == o["objective_m_s2"]
+        assert o["objective_output"] == "body_acc" and set(o["rms"]) == set(old["rms"])
+        assert set(o["constraint_margins"]) == {"tyre_load_ratio/a - 1", "suspension_travel/b - 1"}
+        for k, c in o["constraints"].items():  # the margins are the constraints' RMS over their limits
+            letter = {"tyre_load_ratio": "a", "suspension_travel": "b"}[k]
+            assert o["constraint_margins"][f"{k}/{letter} - 1"] == pytest.approx(
+                c["rms"] / c["limit"] - 1, abs=1e-15
+            )
+    if "--objective" not in extra:
+        assert new["objective"] == pytest.approx(old["objective"], rel=1e-9)
+
+
+@pytest.mark.parametrize("car", [{"m1": 250.0, "k2": 180000.0}, {"cs": 2000.0, "k1": 12000.0, "m2": 38.0}])
+def test_optimise_same_object_with_and_without_model_quarter_at_other_cars(car, capsys):
+    param = [x for k, v in car.items() for x in ("--param", f"{k}={v}")]
+    old = run_json(["optimise", "--method", "sqp", "--json", *param], capsys)
+    new = run_json(["optimise", "--method", "sqp", "--json", "--model", "quarter", *param], capsys)
+    assert old == new  # the eq. 33 problem varies all five: the start design does not enter
+    argv = ["optimise", "--method", "sqp", "--json", "--vary", "cs=1000:3000", "--objective", "paper", *param]
+    vary = run_json(argv, capsys)
+    assert tuple(vary) == tuple(old) and vary["problem"]["objective"] == "paper" and set(vary["x"]) == {"cs"}
+    assert all(vary["parameters"][k] == v for k, v in car.items() if k != "cs")
+
+
+def test_optimise_quarter_sqp_keeps_exact_gradients_and_an_infinite_rms_is_null(capsys):
+    out = run_json(["optimise", "--model", "quarter", "--method", "sqp", "--json"], capsys)
+    assert out["evaluations"] == out["nfev"] == 10 and "exact gradient" in out["method"]
+    assert out["kkt"]["stationarity"] < 1e-6 and "m1 <= upper" in out["active"]
+    argv = ["optimise", "--method", "ga", "--ct", "10", "--pop-size", "10", "--generations", "2", "--json"]
+    code, stdout, err = error_of(argv, capsys)  # tyre damping: the tyre load has no finite RMS
+    res = json.loads(stdout)
+    assert code == 1 and "INFEASIBLE" in err and res["constraints"]["tyre_load_ratio"]["rms"] is None
+    assert res["max_violation"] is None and res["rms"]["tyre_load_ratio"] is None
+
+
+def test_optimise_limit_adds_to_eq33_and_never_drops_the_tyre_limit(capsys):
+    out = run_json(["optimise", "--method", "sqp", "--json", "--limit", "suspension_travel=0.007"], capsys)
+    assert out["constraints"]["tyre_load_ratio"]["limit"] == 0.5  # eq. 33's a stays
+    assert out["constraints"]["suspension_travel"]["limit"] == 0.007  # the user's value on b's output
+    assert out["constraints"]["suspension_travel"]["rms"] <= 0.007 * (1 + 1e-6)
+    out = run_json(["optimise", "--method", "sqp", "--json", "--limit", "wheel_acc=1000"], capsys)
+    assert set(out["constraints"]) == {"tyre_load_ratio", "suspension_travel", "wheel_acc"}
+    assert "wheel_acc/limit - 1" in out["constraint_margins"]
+
+
 def test_optimise_any_model_feasible_exit_0_and_impossible_limit_exit_1(capsys):
     base = [
         "optimise",
@@ -162,7 +224,7 @@ def test_simulate_model_quarter_equals_simulate_and_full_car_on_one_track_does_n
         ),
         (["optimise", "--model", "half", "--method", "sqp"], "--vary: give at least one parameter"),
         (
-            ["optimise", "--model", "quarter", "--method", "sqp", "--objective", "paper"],
+            ["optimise", "--model", "half", "--method", "sqp", "--vary", "csf=1:2", "--objective", "paper"],
             "apply to the paper's quarter car",
         ),
         (

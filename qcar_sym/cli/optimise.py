@@ -1,23 +1,21 @@
 """``optimise``: eq. 32-33 design optimisation by SQP (SLSQP) or a GA (pymoo), as JSON.
 
-Prints one JSON object: the method, the optimum ``x`` (m1, m2, cs, k1, k2; SI; also as
-``parameters``), the objective (also ``objective_m_s2``), the exact RMS at the optimum
+Prints one JSON object whose keys do not depend on the flags (:mod:`._optimise_json`):
+the method, the optimum ``x`` (m1, m2, cs, k1, k2; SI) and ``parameters`` (every parameter
+of the model), the objective's value (``objective``, also ``objective_m_s2``,
+``objective_value``) and output (``objective_output``), the exact RMS at the optimum
 (``rms``: ``body_acc``, ``suspension_travel``, ``tyre_load_ratio`` and the unit-suffixed
-``body_acc_m_s2``, ``suspension_travel_m``), the constraint values, ``feasible``,
-iteration/evaluation counts and ``history_length`` (entries of the convergence history).
+``body_acc_m_s2``, ``suspension_travel_m``), ``constraints`` (``{output: {"rms",
+"limit"}}``) and their ``constraint_margins``, ``feasible``, iteration/evaluation counts
+and ``history_length`` (entries of the convergence history).
 Exit 0 for a feasible optimum; 1 when no design meets the constraints (``INFEASIBLE`` on
-stderr; the JSON, or the text, of the least-infeasible design is still printed).
-"""
+stderr; the JSON, or the text, of the least-infeasible design is still printed)."""
 
 from __future__ import annotations
 
-import json
-import sys
-
 from ..errors import InputError
 from ._model_commands import add_optimise_options, run_optimise
-from ._model_options import uses_model_path
-from .common import MAX_SEED, check_finite, choice, int_in_range, positive, seed_type
+from .common import MAX_SEED, choice, int_in_range, positive, seed_type
 
 ORDER = 40
 
@@ -39,46 +37,7 @@ def run(args) -> int:
             f"--road-coefficient {args.road_coefficient:g} and --speed {args.speed:g} give q = pi R V = {q:g} "
             "m^2/s, out of range: q must be > 0 and finite"
         )
-    if uses_model_path(args) or args.vary or args.limit or args.params is not None or args.objective_output:
-        return run_optimise(args, q)
-    if args.method == "sqp" and args.seed is not None:  # before the problem is built
-        raise InputError("--seed applies to --method ga only (SQP is deterministic)")
-    from qcar_sym.paper.optimise import Problem, ga, sqp
-
-    problem = Problem(objective=args.objective, constraints=args.constraints, q=q)
-    if args.method == "sqp":
-        res = sqp(problem)
-    else:
-        res = ga(
-            problem,
-            seed=1 if args.seed is None else args.seed,
-            pop_size=args.pop_size,
-            n_gen=args.generations,
-        )
-    out = res.as_dict()
-    out["problem"] = {
-        "objective": args.objective,
-        "constraints": args.constraints,
-        "q_m2_s": q,
-        "speed_m_s": args.speed,
-    }
-    check_finite(out)
-    if args.json:
-        print(json.dumps(out, indent=2))
-    else:
-        print(f"{res.method}: {res.message}")
-        for name, v in res.x.items():
-            print(f"  {name:<3} = {v:.6g}")
-        print(f"  objective = {res.objective:.6g} m/s^2, history length {len(res.history)}")
-    if not res.feasible:
-        worst = max(res.constraints, key=res.constraints.get)
-        line = (
-            f"INFEASIBLE: no feasible design found in the eq. 33 box ({worst} = "
-            f"{res.constraints[worst]:+.3g} > 0 at the design above)"
-        )
-        print(line, file=sys.stderr if args.json else sys.stdout)  # stdout stays one JSON object
-        return 1
-    return 0
+    return run_optimise(args, q)
 
 
 def register(sub) -> None:
