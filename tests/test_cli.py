@@ -19,7 +19,9 @@ def run(*args):
 def test_analyse_json_contract(capsys):
     assert main(["analyse", "--json", "--m1", "250"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["parameters"] == {"m1": 250.0, "m2": 33.0, "cs": 1600.0, "k1": 9000.0, "k2": 200000.0}
+    # the quarter model's parameters: Tab. 1's five and the tyre damping ct (0, the paper's car)
+    tab1 = {"m1": 250.0, "m2": 33.0, "cs": 1600.0, "k1": 9000.0, "k2": 200000.0}
+    assert out["parameters"] == {**tab1, "ct": 0.0}
     assert set(out["transfer_functions"]) >= {"zk/zr", "zp/zr", "zk/fa", "zp/fa"}
     for tf in out["transfer_functions"].values():
         assert set(tf) == {"num", "den"}

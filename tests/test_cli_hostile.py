@@ -36,19 +36,19 @@ def test_input_error_is_a_value_error_raised_by_validation():
 
 def test_cli_does_not_disguise_a_bug_as_bad_input(monkeypatch, capsys):
     # a ValueError/KeyError that is not an InputError is a bug: it must propagate (traceback)
-    from qcar_sym.analysis import summary
+    from qcar_sym.analysis import model_summary as summary
 
-    def broken(car):
+    def broken(vehicle, *args):
         raise KeyError("a bug")
 
-    monkeypatch.setattr(summary, "analyse", broken)
+    monkeypatch.setattr(summary, "analyse_model", broken)
     with pytest.raises(KeyError, match="a bug"):
         error_of(["analyse", "--json"], capsys)
 
-    def broken_value(car):
+    def broken_value(vehicle, *args):
         raise ValueError("another bug")
 
-    monkeypatch.setattr(summary, "analyse", broken_value)
+    monkeypatch.setattr(summary, "analyse_model", broken_value)
     with pytest.raises(ValueError, match="another bug"):
         error_of(["analyse", "--json"], capsys)
 

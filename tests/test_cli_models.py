@@ -175,3 +175,57 @@ def test_bad_optimise_and_simulate_model_input_is_one_line_exit_2(argv, message,
     code, _, err = error_of(argv, capsys)
     assert code == 2, err
     assert message in err and err.count("\n") == 1
+
+
+# --- one JSON object for `analyse` (issue 17 item 5) ------------------------------------
+
+CARS = {
+    "tab1": [],
+    "bus": ["--m1", "2500", "--m2", "320", "--k1", "80000", "--k2", "500000", "--cs", "350"],
+    "light": ["--m1", "250", "--k1", "12000", "--cs", "1000"],
+}
+
+
+def key_paths(obj, prefix=""):
+    """Every key path of a JSON object; ``rms.infinite`` (output -> reason) is one leaf."""
+    if not isinstance(obj, dict) or prefix == "/rms/infinite":
+        return {prefix}
+    return {prefix} | {p for k, v in obj.items() for p in key_paths(v, f"{prefix}/{k}")}
+
+
+@pytest.mark.parametrize("car", CARS)
+def test_analyse_prints_one_object_with_or_without_model_quarter_or_ct0(car, capsys):
+    plain = run_json(["analyse", "--json", *CARS[car]], capsys)
+    same = [
+        run_json(["analyse", "--json", "--model", "quarter", *CARS[car]], capsys),
+        run_json(["analyse", "--json", "--ct", "0", *CARS[car]], capsys),
+        run_json(["analyse", "--json", "--param", "ct=0", *CARS[car]], capsys),
+    ]
+    assert all(other == plain for other in same)
+    # the paper's car (ct = 0) keeps the printed eq. 29-31 beside the exact RMS
+    assert set(plain["rms"]["paper"]) == set(plain["rms"]["exact"])
+    assert plain["parameters"]["ct"] == 0.0
+
+
+def test_analyse_param_m1_is_the_m1_flag(capsys):
+    a = run_json(["analyse", "--json", "--param", "m1=200"], capsys)
+    b = run_json(["analyse", "--json", "--m1", "200"], capsys)
+    assert a == b and a["parameters"]["m1"] == 200.0
+
+
+@pytest.mark.parametrize("car", CARS)
+def test_analyse_key_set_does_not_depend_on_the_flags(car, capsys):
+    base = key_paths(run_json(["analyse", "--json", *CARS[car]], capsys))
+    for extra in (
+        ["--ct", "100"],  # tyre damping: tyre load infinite (null), no printed eq. 29-31 (null)
+        ["--param", "m1=200"],
+        ["--road", "iso8608:C", "--speed", "20"],
+        ["--road-coefficient", "1e-6", "--model", "quarter"],
+        ["--tracks", "correlated"],
+    ):
+        out = run_json(["analyse", "--json", *CARS[car], *extra], capsys)
+        assert key_paths(out) == base, extra
+    ct = run_json(["analyse", "--json", *CARS[car], "--ct", "100"], capsys)
+    assert set(ct["rms"]["paper"].values()) == {None} and ct["rms"]["exact"]["tyre_load_ratio"] is None
+    road = run_json(["analyse", "--json", *CARS[car], "--road", "iso8608:C"], capsys)["road"]
+    assert road["road"] == "iso8608:C" and road["road_coefficient_m"] is None

@@ -105,9 +105,10 @@ def test_cli_optimise_json(capsys):
 def test_cli_analyse_rms(capsys):
     assert main(["analyse", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out["rms"]) == {"exact", "paper"}
-    for v in out["rms"].values():
-        assert set(v) == {"body_acc_m_s2", "suspension_travel_m", "tyre_load_ratio"}
+    assert set(out["rms"]) == {"exact", "paper", "infinite", "tracks"}
+    for variant in ("exact", "paper"):
+        assert set(out["rms"][variant]) == {"body_acc_m_s2", "suspension_travel_m", "tyre_load_ratio"}
+    assert out["rms"]["infinite"] == {}
     q = math.pi * 6.5e-6 * 40
     assert out["rms"]["exact"]["suspension_travel_m"] == pytest.approx(math.sqrt(q * 233 / 3200))
     assert main(["analyse", "--json", "--road", "iso8608:C", "--speed", "20"]) == 0

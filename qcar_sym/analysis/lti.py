@@ -147,7 +147,15 @@ class LinearModel:
 
     @cached_property
     def poles(self) -> np.ndarray:
-        """Eigenvalues of A [rad/s], low modulus first."""
+        """Eigenvalues of A [rad/s], low modulus first.
+
+        Without damping (C = 0) the poles are exactly +/- j w of ``M s^2 + K = 0``
+        (:attr:`natural_frequencies`); they are returned as such, free of eigensolver
+        round-off.
+        """
+        if not np.any(self.matrices[1]):
+            w = self.natural_frequencies
+            return sort_poles(np.concatenate([1j * w, -1j * w]))
         return sort_poles(np.linalg.eigvals(self.state_space[0]))
 
     @cached_property
