@@ -9,7 +9,8 @@ from conftest import cars
 from hypothesis import assume, given
 
 from qcar_sym import QuarterCar
-from qcar_sym.analysis import controllability, frequency, linear, modal, sensitivity, stability
+from qcar_sym.analysis import controllability, frequency, linear, sensitivity, stability
+from qcar_sym.analysis.lti import damping_of_poles
 from qcar_sym.derivation import analysis as X
 from qcar_sym.models.symbols import sym
 from qcar_sym.paper import printed as paper
@@ -25,8 +26,8 @@ def _match(a, b):
 
 def test_pole_set_distance_is_order_free():
     a = np.array([-1 + 2j, -1 - 2j, -3 + 0j])
-    assert modal.pole_set_distance(a, a[::-1]) == 0.0
-    assert modal.pole_set_distance(a, a * (1 + 1e-6)) == pytest.approx(1e-6 / (1 + 1e-6))
+    assert routes.pole_set_distance(a, a[::-1]) == 0.0
+    assert routes.pole_set_distance(a, a * (1 + 1e-6)) == pytest.approx(1e-6 / (1 + 1e-6))
 
 
 def _pencil_condition(A, B):
@@ -58,19 +59,19 @@ def test_three_pole_methods_agree(car):
     # for the rounding of the pencil entries / of the polynomial coefficients)
     ref = np.linalg.eigvals(linear.state_space(car)[0])
     eps = np.finfo(float).eps
-    conv = modal.poles_by_convolution(car)
+    conv = routes.poles_by_convolution(car)
     tol_poly = max(1e-9, 1e3 * eps * _root_condition(conv["f"], ref))
-    g = modal.poles_by_generalised_eig(car)
+    g = routes.poles_by_generalised_eig(car)
     tol_pencil = max(1e-9, 10 * eps * _pencil_condition(g["A"], g["B"]))
     # a car so ill-conditioned that its bound says little is not a test of the routes
     assume(max(tol_poly, tol_pencil) <= 1e-6)
     assert _match(conv["poles"], ref) < tol_poly
-    assert _match(modal.poles_by_residue(car)["poles"], ref) < tol_poly
+    assert _match(routes.poles_by_residue(car)["poles"], ref) < tol_poly
     assert _match(g["poles"], ref) < tol_pencil
 
 
 def test_convolution_route_is_det_z_by_hand():
-    got = modal.poles_by_convolution(QuarterCar.paper())
+    got = routes.poles_by_convolution(QuarterCar.paper())
     np.testing.assert_allclose(got["C"], [6600, 372800, 44657000, 348800000, 1881000000])
     np.testing.assert_allclose(got["e"], [1600**2, 2 * 1600 * 9000, 9000**2])
     np.testing.assert_allclose(got["f"], [6600, 372800, 42097000, 3.2e8, 1.8e9])
@@ -97,7 +98,7 @@ def test_modes_agree_with_a_direct_eigensolve(car):
 def test_generalised_eigenvectors_satisfy_the_quadratic_eigenproblem():
     car = QuarterCar.paper()
     M, C, K, _ = linear.matrices(car)
-    g = modal.poles_by_generalised_eig(car)
+    g = routes.poles_by_generalised_eig(car)
     for lam, v in zip(g["poles"], g["vectors"].T, strict=True):
         q = v[:2]
         assert np.linalg.norm((M * lam**2 + C * lam + K) @ q) < 1e-9 * np.linalg.norm(K) * np.linalg.norm(q)
@@ -105,7 +106,7 @@ def test_generalised_eigenvectors_satisfy_the_quadratic_eigenproblem():
 
 
 def test_paper_residue_printout_is_the_flattened_numerator():
-    r = modal.poles_by_residue(QuarterCar.paper())
+    r = routes.poles_by_residue(QuarterCar.paper())
     # direct term by hand: long division of 0.005 s^5 - 0.0303 s^4 + ... by the monic den
     k1 = -0.0303030303 - 0.005 * 56.4848485
     np.testing.assert_allclose(r["paper_k"], [0.005, k1], rtol=1e-8)
@@ -190,7 +191,7 @@ def test_rank_lost_only_on_the_boundary():
 
 def test_matlab_ssdata_reproduces_the_printout_entries_by_hand():
     num, den = paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"]
-    A, B, C, _ = controllability.matlab_ssdata(num, den)
+    A, B, C, _ = routes.matlab_ssdata(num, den)
     a = np.array(den[1:]) / den[0]
     np.testing.assert_allclose(A[0], [-a[0], -a[1] / 64, -a[2] / (64 * 32), -a[3] / (64 * 32 * 16)])
     np.testing.assert_allclose(np.diag(A, -1), [64, 32, 16])
@@ -209,7 +210,7 @@ def test_sensitivities_match_finite_differences(car):
 
     und = sensitivity.undamped_log_sensitivity(car)
     dam = sensitivity.damped_log_sensitivity(car)
-    rows0 = modal.modal_damping(car)
+    rows0 = damping_of_poles(linear.poles(car))
     # overdamped mode: zeta of a real pair is not differentiable the same way (discard the example)
     assume(not any(abs(r.pole.imag) < 1e-6 * r.wn for r in rows0))
     h = 1e-4  # central differences: truncation ~h^2, round-off ~1e-13/h
@@ -218,7 +219,7 @@ def test_sensitivities_match_finite_differences(car):
         dn = car.replace(**{name: getattr(car, name) * (1 - h)})
         fd_w = (np.log(linear.modes(up)[0]) - np.log(linear.modes(dn)[0])) / (2 * h)
         np.testing.assert_allclose(und[:, j], fd_w, atol=1e-6)
-        ru, rd = modal.modal_damping(up), modal.modal_damping(dn)
+        ru, rd = damping_of_poles(linear.poles(up)), damping_of_poles(linear.poles(dn))
         fd_wn = [(np.log(ru[i].wn) - np.log(rd[i].wn)) / (2 * h) for i in range(2)]
         fd_z = [(np.log(ru[i].zeta) - np.log(rd[i].zeta)) / (2 * h) for i in range(2)]
         # central differences carry an O(h^2) truncation error scaled by the curvature,
@@ -244,7 +245,7 @@ def test_frequency_response_rejects_negative_frequency():
 
 
 def test_damping_table_routes():
-    t = modal.damping_table(QuarterCar.paper())
+    t = routes.damping_table(QuarterCar.paper())
     assert t[0]["paper"]["zeta"] == pytest.approx(0.592, abs=5e-4)  # eq. 10-11
     assert t[0]["paper"]["wd"] == pytest.approx(5.28792, abs=5e-5)
     assert t[0]["sdof"]["zeta"] == pytest.approx(1600 / (2 * np.sqrt(9000 * 200)))
@@ -256,7 +257,7 @@ def test_damping_table_routes():
 
 
 def test_overdamped_mode_is_reported_as_a_real_pair():
-    rows = modal.modal_damping(QuarterCar.paper().replace(cs=30000.0))
+    rows = damping_of_poles(linear.poles(QuarterCar.paper().replace(cs=30000.0)))
     assert rows[0].wd == 0.0 and rows[0].zeta > 1
     p = np.linalg.eigvals(linear.state_space(QuarterCar.paper().replace(cs=30000.0))[0])
     real = np.sort(p.real[np.abs(p.imag) < 1e-9])[::-1]  # the two real poles
@@ -267,7 +268,7 @@ def test_overdamped_mode_is_reported_as_a_real_pair():
 
 def test_generalised_eig_matches_scipy_direct():
     car = QuarterCar.paper()
-    g = modal.poles_by_generalised_eig(car)
+    g = routes.poles_by_generalised_eig(car)
     w = sla.eigvals(g["A"], g["B"])
     assert _match(g["poles"], w) < 1e-12
 
@@ -278,12 +279,12 @@ def test_ss2tf_and_residue_agree_with_scipy_signal(car):
 
     A, B = linear.state_space(car)
     C = np.eye(4)[:2]
-    num, den = modal.ss2tf(A, B[:, 0], C)
+    num, den = routes.ss2tf(A, B[:, 0], C)
     num_s, den_s = sig.ss2tf(A, B[:, [0]], C, np.zeros((2, 1)))
     np.testing.assert_allclose(den, den_s, rtol=1e-13)
     np.testing.assert_allclose(num, num_s, rtol=0, atol=1e-9 * np.abs(num_s).max())
     for b in (num_s[0], num_s[1], np.trim_zeros(num_s.flatten(order="F"), "f")):
-        r, p, k = modal.residue(b, den_s)
+        r, p, k = routes.residue(b, den_s)
         r_s, p_s, k_s = sig.residue(b, den_s)
         assert len(p) == len(p_s) and len(r) == len(r_s)
         np.testing.assert_allclose(k, k_s, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(k_s).max(initial=0)))
@@ -298,5 +299,5 @@ def test_residue_hands_repeated_poles_to_scipy(roots):
     import scipy.signal as sig
 
     b, a = [1.0, 2.0], np.poly(roots)
-    for x, y in zip(modal.residue(b, a), sig.residue(b, a), strict=True):
+    for x, y in zip(routes.residue(b, a), sig.residue(b, a), strict=True):
         np.testing.assert_allclose(x, y)

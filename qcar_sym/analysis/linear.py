@@ -13,6 +13,8 @@ from qcar_sym import kernels
 from qcar_sym.models import quarter_names as D
 from qcar_sym.models.params import QuarterCar
 
+from .lti import sort_poles
+
 __all__ = [
     "characteristic_polynomial",
     "matrices",
@@ -53,14 +55,8 @@ def characteristic_polynomial(car: QuarterCar) -> np.ndarray:
     return kernels.characteristic_polynomial()(*car.as_tuple())
 
 
-def sort_poles(p: np.ndarray) -> np.ndarray:
-    """Order poles by modulus (low mode first), positive imaginary part first."""
-    p = np.asarray(p, dtype=complex)
-    return p[np.lexsort((-p.imag, np.round(np.abs(p), 9)))]
-
-
 def poles(car: QuarterCar) -> np.ndarray:
-    """Eigenvalues of A (rad/s), sorted by :func:`sort_poles`.
+    """Eigenvalues of A (rad/s), sorted by :func:`qcar_sym.analysis.lti.sort_poles`.
 
     Without damping (cs = 0) the poles are exactly +/- j w of :func:`modes`
     (``M s^2 + K = 0``); they are returned as such, free of eigensolver round-off.

@@ -23,16 +23,18 @@ import scipy.linalg as sla
 
 from qcar_sym.errors import UnknownName
 from qcar_sym.kernels import model as KM
+from qcar_sym.models.symbols import GRAVITY
 from qcar_sym.models.vehicle import Vehicle
-
-from .rms import GRAVITY
 
 __all__ = [
     "DampingRow",
     "LinearModel",
     "OutputMatrices",
     "PoleDamping",
+    "damping_of_poles",
     "linear_model",
+    "pole_order",
+    "sort_poles",
 ]
 
 
@@ -41,13 +43,16 @@ class DampingRow:
     """One mode: natural frequency ``wn`` [rad/s], damping ratio ``zeta``, damped ``wd`` [rad/s].
 
     A complex pair p, p* gives |p|, -Re p/|p|, Im p; an overdamped mode (two real poles
-    p1, p2) the equivalent sqrt(p1 p2), -(p1 + p2)/(2 wn) >= 1 and wd = 0.
+    p1, p2) the equivalent sqrt(p1 p2), -(p1 + p2)/(2 wn) >= 1 and wd = 0.  ``pole``
+    [rad/s] is the pole of the pair with Im p > 0, or of an overdamped mode the real
+    pole of smaller magnitude.
     """
 
     mode: int
     wn: float
     zeta: float
     wd: float
+    pole: complex
 
 
 @dataclass(frozen=True)
@@ -70,24 +75,48 @@ class OutputMatrices:
     Er: np.ndarray
 
 
-def sort_poles(p: np.ndarray) -> np.ndarray:
-    """Order poles by modulus (low mode first), positive imaginary part first."""
+def pole_order(p) -> np.ndarray:
+    """Indices that sort poles by modulus (rounded to 9 decimals; low mode first), Im p > 0 first.
+
+    Examples
+    --------
+    >>> pole_order([-1 - 2j, -3.0, -1 + 2j]).tolist()
+    [2, 0, 1]
+    """
     p = np.asarray(p, dtype=complex)
-    return p[np.lexsort((-p.imag, np.round(np.abs(p), 9)))]
+    return np.lexsort((-p.imag, np.round(np.abs(p), 9)))
 
 
-def damping_of_poles(p: np.ndarray) -> list[DampingRow]:
-    """Modes from poles: complex pairs and size-ordered pairs of real poles, low mode first."""
+def sort_poles(p) -> np.ndarray:
+    """Poles [rad/s] in the order of :func:`pole_order` (the one pole sorter).
+
+    Examples
+    --------
+    >>> sort_poles([-1 - 2j, -1 + 2j]).tolist()
+    [(-1+2j), (-1-2j)]
+    """
+    p = np.asarray(p, dtype=complex)
+    return p[pole_order(p)]
+
+
+def damping_of_poles(p) -> list[DampingRow]:
+    """Modes from poles [rad/s]: complex pairs and size-ordered pairs of real poles, low mode first.
+
+    Examples
+    --------
+    >>> [(r.mode, r.wn, r.zeta, r.wd) for r in damping_of_poles([-3 + 4j, -3 - 4j])]
+    [(1, 5.0, 0.6, 4.0)]
+    """
     p = np.asarray(p, dtype=complex)
     tol = 1e-9 * max(np.abs(p).max(), 1e-300)
     pairs = [(q, np.conj(q)) for q in p if q.imag > tol]
-    real = np.sort(p.real[np.abs(p.imag) <= tol])[::-1]
+    real = np.sort(p.real[np.abs(p.imag) <= tol])[::-1]  # -small first
     pairs += [(complex(real[i]), complex(real[i + 1])) for i in range(0, len(real) - 1, 2)]
     rows = []
     for a, b in pairs:
         wn = float(np.sqrt((a * b).real))
-        zeta = float(-(a + b).real / (2 * wn)) + 0.0 if wn > 0 else float("nan")
-        rows.append((wn, zeta, float(abs(a.imag))))
+        zeta = float(-(a + b).real / (2 * wn)) + 0.0 if wn > 0 else float("nan")  # + 0.0: no -0.0
+        rows.append((wn, zeta, float(abs(a.imag)), complex(a)))
     rows.sort(key=lambda r: r[0])
     return [DampingRow(i + 1, *r) for i, r in enumerate(rows)]
 

@@ -15,7 +15,7 @@ from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.symbols import PARAMETERS
 
 from . import linear
-from .modal import modal_damping
+from .lti import damping_of_poles
 
 __all__ = ["damped_log_sensitivity", "sweep", "undamped_log_sensitivity"]
 
@@ -29,7 +29,7 @@ def damped_log_sensitivity(car: QuarterCar) -> dict[str, np.ndarray]:
     """(2, 5) arrays of d ln|p| / d ln theta and d ln zeta / d ln theta per mode."""
     theta = np.array(car.as_tuple())
     wn, zeta = np.empty((2, 5)), np.empty((2, 5))
-    for i, row in enumerate(modal_damping(car)):
+    for i, row in enumerate(damping_of_poles(linear.poles(car))):
         p = row.pole
         dp = KA.pole_sensitivity()(p, *car.as_tuple())  # dp/d theta, 5 entries
         mod = abs(p)
@@ -53,7 +53,7 @@ def sweep(car: QuarterCar, name: str, span: float = 0.3, n: int = 13) -> dict[st
     for j, f in enumerate(factors):
         c = car.replace(**{name: getattr(car, name) * f})
         w[j] = linear.modes(c)[0]
-        rows = modal_damping(c)
+        rows = damping_of_poles(linear.poles(c))
         wn[j] = [r.wn for r in rows]
         zeta[j] = [r.zeta for r in rows]
     return {"factor": factors, "w": w, "wn": wn, "zeta": zeta}

@@ -14,6 +14,7 @@ from qcar_sym.kernels import analysis as KA
 from qcar_sym.models.params import QuarterCar
 
 from . import linear
+from .lti import sort_poles
 
 __all__ = [
     "closed_loop_poles",
@@ -51,7 +52,7 @@ def lyapunov(car: QuarterCar, Q: np.ndarray | None = None) -> dict:
 def closed_loop_poles(car: QuarterCar, K: np.ndarray) -> np.ndarray:
     """Eigenvalues of ``A - B_fa K`` (state feedback K, 1x4, through the actuator force)."""
     A, B = linear.state_space(car)
-    return linear.sort_poles(np.linalg.eigvals(A - B[:, [0]] @ np.atleast_2d(K)))
+    return sort_poles(np.linalg.eigvals(A - B[:, [0]] @ np.atleast_2d(K)))
 
 
 def routh_hurwitz(car: QuarterCar) -> dict:

@@ -25,12 +25,13 @@ def analyse(car: QuarterCar) -> dict:
     ``controllable`` is from the actuator force fa, ``observable`` from the body
     displacement zk.
     """
-    from . import controllability, modal, stability
+    from . import controllability, stability
+    from .lti import damping_of_poles
 
     w, u = linear.modes(car)
-    damping = modal.modal_damping(car)
     rh = stability.routh_hurwitz(car)
     poles = linear.poles(car)
+    damping = damping_of_poles(poles)
     ctrl = controllability.physical(car, "fa", "zk")
     return {
         "parameters": car.as_dict(),

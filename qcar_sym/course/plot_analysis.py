@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar_sym.analysis import frequency, linear, modal
+from qcar_sym.analysis import frequency, linear
+from qcar_sym.analysis.lti import damping_of_poles
 from qcar_sym.models.params import QuarterCar
 
 __all__ = ["bode_magnitude", "mode_shape", "pole_map", "sweep_lines"]
@@ -62,4 +63,4 @@ def sweep_lines(ax, result: dict, quantity: str, name: str, modes=(1, 2)) -> Non
 
 def damping_summary(car: QuarterCar) -> list[tuple[int, float, float, float]]:
     """(mode, wn, zeta, wd) rows used in the captions of the pole figures."""
-    return [(r.mode, r.wn, r.zeta, r.wd) for r in modal.modal_damping(car)]
+    return [(r.mode, r.wn, r.zeta, r.wd) for r in damping_of_poles(linear.poles(car))]

@@ -7,11 +7,27 @@ so that the reproduction table and the notebooks can set it beside the derivatio
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 
 from qcar_sym.analysis import linear
+from qcar_sym.analysis.lti import damping_of_poles, pole_order, sort_poles
 from qcar_sym.models.params import QuarterCar
 
-__all__ = ["paper_k", "paper_lyapunov_check"]
+__all__ = [
+    "companion_realisation",
+    "damping_table",
+    "matlab_normalise",
+    "matlab_ssdata",
+    "paper_k",
+    "paper_lyapunov_check",
+    "pole_set_distance",
+    "poles_by_convolution",
+    "poles_by_generalised_eig",
+    "poles_by_residue",
+    "residue",
+    "residues",
+    "ss2tf",
+]
 
 
 def paper_k() -> np.ndarray:
@@ -37,3 +53,226 @@ def paper_lyapunov_check(car: QuarterCar) -> dict:
     A, _ = linear.state_space(car)
     C = A + A.T
     return {"C": C, "det": float(np.linalg.det(C)), "eigenvalues": np.linalg.eigvalsh(C)}
+
+
+# --- sec. 3: poles three ways, eigenvectors and damping (Tab. 2, eq. 10-17) ---------------
+
+
+def poles_by_convolution(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 1 of sec. 3: ``C = conv(a, b)``, ``e = conv(d, d)``, ``f = C - [0 0 e]``.
+
+    ``a = [m1 cs k1]`` and ``b = [m2 cs k1+k2]`` are the diagonal entries of
+    ``M s^2 + C s + K``, ``d = [-cs -k1]`` the off-diagonal one, so ``f`` is
+    ``det Z(s)`` and its roots are the poles.
+    """
+    a = np.array([car.m1, car.cs, car.k1])
+    b = np.array([car.m2, car.cs, car.k1 + car.k2])
+    d = np.array([-car.cs, -car.k1])
+    C = np.convolve(a, b)
+    e = np.convolve(d, d)
+    f = C - np.concatenate([[0.0, 0.0], e])
+    return {"C": C, "e": e, "f": f, "poles": sort_poles(np.roots(f))}
+
+
+def residues(car: QuarterCar, key: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Partial fractions ``num/den = sum r_i/(s - p_i) + k(s)`` of one transfer function."""
+    num, den = linear.transfer_function(car, key)
+    import scipy.signal as sig  # imported when used (it costs 0.7 s)
+
+    return sig.residue(num, den)
+
+
+def ss2tf(A: np.ndarray, b: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Transfer functions ``C (sI - A)^-1 b`` of one input: numerator rows and det(sI - A).
+
+    MATLAB's and SciPy's ``ss2tf`` algorithm (D = 0): ``den = poly(A)`` and row i of the
+    numerator ``poly(A - b c_i) - den``.  Here so that the paper's route needs no
+    ``scipy.signal`` import (0.7 s); ``tests/test_analysis.py`` checks it against SciPy's.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> num, den = ss2tf(np.array([[0.0, 1.0], [-2.0, -3.0]]), np.array([0.0, 1.0]), np.eye(2))
+    >>> num.round(12).tolist(), den.tolist()
+    ([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]], [1.0, 3.0, 2.0])
+    """
+    den = np.poly(A)
+    num = np.array([np.poly(A - np.outer(b, c)) - den for c in np.atleast_2d(C)])
+    return num, den
+
+
+def residue(b, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Partial fractions ``b/a = sum r_i / (s - p_i) + k(s)`` for simple poles (MATLAB's ``residue``).
+
+    ``k`` is the quotient of ``polydiv(b, a)`` (empty if deg b < deg a) and
+    ``r_i = rem(p_i) / a'(p_i)``.  Poles closer than 1e-3 (relative; SciPy's grouping
+    tolerance: ``np.roots`` spreads a triple root by about eps^(1/3)) are handed to
+    :func:`scipy.signal.residue`.
+
+    Examples
+    --------
+    >>> r, p, k = residue([1.0, 0.0, 0.0], [1.0, 3.0, 2.0])  # s^2 / ((s + 1)(s + 2))
+    >>> sorted(np.round(r.real, 12).tolist()), k.tolist()
+    ([-4.0, 1.0], [1.0])
+    """
+    b = np.trim_zeros(np.atleast_1d(np.asarray(b, dtype=float)), "f")
+    a = np.trim_zeros(np.atleast_1d(np.asarray(a, dtype=float)), "f")
+    p = np.roots(a)
+    gaps = np.abs(p[:, None] - p[None, :])
+    np.fill_diagonal(gaps, np.inf)
+    if len(p) > 1 and np.min(gaps) <= 1e-3 * np.max(np.abs(p)):
+        import scipy.signal as sig  # repeated poles need its grouping
+
+        return sig.residue(b, a)
+    if len(b) < len(a):
+        k, rem = np.empty(0), b
+    else:
+        k, rem = np.polydiv(b, a)
+    r = np.polyval(rem, p) / np.polyval(np.polyder(a), p)
+    return r, p, k
+
+
+def poles_by_residue(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 2 of sec. 3: state space -> ``ss2tf`` -> ``residue`` (the poles p).
+
+    As in the paper (:func:`ss2tf`, :func:`residue`), input fa and outputs (zk, zp).  ``paper_r, paper_k`` reproduce the
+    paper's printout: MATLAB's ``residue(num, den)`` with the 2-row ``num`` of ``ss2tf``
+    reads the matrix column by column as *one* polynomial of degree 5, a polynomial
+    without meaning (hence a direct term of two entries).  ``r_zk``, ``r_zp`` are the
+    residues of zk/fa and zp/fa taken one at a time.
+    """
+    A, B = linear.state_space(car)
+    C = np.eye(4)[:2]
+    num, den = ss2tf(A, B[:, 0], C)
+    num = np.where(np.abs(num) < 1e-9 * np.abs(num).max(), 0.0, num)  # round-off of exact zeros
+    flat = np.trim_zeros(num.flatten(order="F"), "f")
+    r, p, k = residue(flat, den)
+    r_zk, p_zk, _ = residue(num[0], den)
+    r_zp, _, _ = residue(num[1], den)
+    order = pole_order(p)
+    order_zk = pole_order(p_zk)
+    return {
+        "num": num,
+        "den": den,
+        "paper_r": r[order],
+        "paper_k": k,
+        "poles": p[order],
+        "r_zk": r_zk[order_zk],
+        "r_zp": r_zp[order_zk],
+    }
+
+
+def pole_set_distance(a, b) -> float:
+    """Largest relative distance from a pole of one set to the nearest pole of the other."""
+    a, b = np.asarray(a, dtype=complex), np.asarray(b, dtype=complex)
+    d = np.abs(a[:, None] - b[None, :]) / np.abs(b)[None, :]
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
+
+
+def matlab_normalise(v: np.ndarray) -> np.ndarray:
+    """Divide each column by its largest component (largest ``|re| + |im|``, as LAPACK).
+
+    An eigenvector is defined up to a complex factor; MATLAB scales the largest
+    component to ``|re| + |im| = 1`` with an arbitrary phase.  Dividing by that
+    component removes both, so columns from any solver compare entry by entry.
+    """
+    v = np.asarray(v, dtype=complex)
+    idx = np.argmax(np.abs(v.real) + np.abs(v.imag), axis=0)
+    return v / v[idx, np.arange(v.shape[1])]
+
+
+def poles_by_generalised_eig(car: QuarterCar) -> dict[str, np.ndarray]:
+    """Approach 3 of sec. 3: ``eig(A, B)`` with ``A = [0 I; -K 0]``, ``B = [I 0; C M]``.
+
+    ``A x = lambda B x`` with ``x = (q, q')`` gives ``q' = lambda q`` and
+    ``(M lambda^2 + C lambda + K) q = 0``: the paper's first-order form is right.
+    Returns the poles and eigenvectors (columns, each scaled so its largest component
+    is 1), both sorted low mode first.
+    """
+    M, C, K, _ = linear.matrices(car)
+    Z, eye = np.zeros((2, 2)), np.eye(2)
+    Aa = np.block([[Z, eye], [-K, Z]])
+    Bb = np.block([[eye, Z], [C, M]])
+    w, v = sla.eig(Aa, Bb)
+    order = pole_order(w)
+    return {"A": Aa, "B": Bb, "poles": w[order], "vectors": matlab_normalise(v[:, order])}
+
+
+def damping_table(car: QuarterCar) -> list[dict]:
+    """The three routes side by side per mode (eq. 10-17).
+
+    * ``exact``: |p|, zeta = -Re(p)/|p|, wd = Im(p) from the poles;
+    * ``paper``: the paper's route, zeta = -Re(p)/w_undamped with w from eig(K, M)
+      (eq. 11-12) and wd = w sqrt(1 - zeta^2) (eq. 10);
+    * ``sdof``: one-degree-of-freedom estimates (eq. 15-17), sqrt(k1/m1),
+      cs/(2 sqrt(k1 m1)) and sqrt(k2/m2), cs/(2 sqrt(k2 m2)).
+    """
+    w, _ = linear.modes(car)
+    rows = damping_of_poles(linear.poles(car))
+    sdof_w = (np.sqrt(car.k1 / car.m1), np.sqrt(car.k2 / car.m2))
+    sdof_z = (car.cs / (2 * np.sqrt(car.k1 * car.m1)), car.cs / (2 * np.sqrt(car.k2 * car.m2)))
+    out = []
+    for i, r in enumerate(rows):
+        zeta_paper = -r.pole.real / w[i]
+        out.append(
+            {
+                "mode": r.mode,
+                "exact": {"wn": r.wn, "zeta": r.zeta, "wd": r.wd},
+                "paper": {
+                    "wn": float(w[i]),
+                    "zeta": zeta_paper,
+                    "wd": float(w[i] * np.sqrt(1 - zeta_paper**2)),
+                },
+                "sdof": {
+                    "wn": float(sdof_w[i]),
+                    "zeta": float(sdof_z[i]),
+                    "wd": float(sdof_w[i] * np.sqrt(1 - sdof_z[i] ** 2)),
+                },
+            }
+        )
+    return out
+
+
+# --- sec. 6: MATLAB's ssdata(tf(num, den)) realisation --------------------------------
+
+
+def companion_realisation(num, den, scaling=None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Controllable-companion realisation of ``num/den`` with a diagonal state scaling.
+
+    ``scaling = (t1, .., tn)``: the state is ``x = diag(t) z`` (default: none).
+    MATLAB's ``ssdata(tf(...))`` returns this form balanced; see :func:`matlab_ssdata`.
+    """
+    num = np.asarray(num, dtype=float)
+    den = np.asarray(den, dtype=float)
+    n = len(den) - 1
+    a = den[1:] / den[0]
+    b = np.concatenate([np.zeros(n + 1 - len(num)), num]) / den[0]
+    d = b[0]
+    c = b[1:] - d * a
+    A = np.zeros((n, n))
+    A[0] = -a
+    A[1:, :-1] = np.eye(n - 1)
+    B = np.zeros((n, 1))
+    B[0, 0] = 1.0
+    C = c[None, :].copy()
+    if scaling is not None:
+        T = np.diag(np.asarray(scaling, dtype=float))  # x = T z
+        Ti = np.linalg.inv(T)
+        A, B, C = Ti @ A @ T, Ti @ B, C @ T
+    return A, B, C, np.array([[d]])
+
+
+def matlab_ssdata(num, den) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The realisation MATLAB's ``[A,B,C,D] = ssdata(tf(num, den))`` prints (sec. 6).
+
+    Companion form, then LAPACK ``gebal`` diagonal balancing of A (power-of-two
+    scaling, as MATLAB's ``balance``), then B and C scaled by one power of two
+    ``2^round(log2(sqrt(|C|/|B|)))`` so that they have comparable size.  The last rule is
+    inferred from the printout (it reproduces it exactly); the invariants (poles,
+    transfer function, ranks) do not depend on it.
+    """
+    A, B, C, D = companion_realisation(num, den)
+    _, (sc, _) = sla.matrix_balance(A, permute=False, separate=True)
+    A, B, C, D = companion_realisation(num, den, sc)
+    g = 2.0 ** np.round(np.log2(np.sqrt(np.abs(C).max() / np.abs(B).max())))
+    return A, B * g, C / g, D

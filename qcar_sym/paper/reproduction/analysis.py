@@ -7,7 +7,7 @@ from functools import cache
 
 import numpy as np
 
-from qcar_sym.analysis import controllability, linear, modal, sensitivity, stability
+from qcar_sym.analysis import controllability, linear, sensitivity, stability
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.symbols import PARAMETERS
 from qcar_sym.paper import printed as paper
@@ -44,10 +44,10 @@ def _ctx() -> dict:
         w=w,
         u=u,
         p=linear.poles(car),
-        conv=modal.poles_by_convolution(car),
-        res=modal.poles_by_residue(car),
-        gen=modal.poles_by_generalised_eig(car),
-        tab=modal.damping_table(car),
+        conv=routes.poles_by_convolution(car),
+        res=routes.poles_by_residue(car),
+        gen=routes.poles_by_generalised_eig(car),
+        tab=routes.damping_table(car),
         A=linear.state_space(car)[0],
         B=linear.state_space(car)[1],
     )
@@ -57,7 +57,7 @@ def eigenvector_residual(V: np.ndarray, j: int) -> float:
     """Relative residual of column ``j`` of printed eigenvectors ``V`` for eigenvalue ``s_j``."""
     g = _ctx()["gen"]
     lam = paper.SEC3_EIG_S[j]
-    Vn = modal.matlab_normalise(np.asarray(V))
+    Vn = routes.matlab_normalise(np.asarray(V))
     Mj = g["A"] - lam * g["B"]
     return float(np.linalg.norm(Mj @ Vn[:, j]) / (np.linalg.norm(Mj, 2) * np.linalg.norm(Vn[:, j])))
 
@@ -241,7 +241,7 @@ def _q_listing():
 def _closed_loop():
     cl = stability.closed_loop_poles(_ctx()["car"], routes.paper_k())
     return dict(
-        value=modal.pole_set_distance(cl, paper.SEC4["closed_loop"]),
+        value=routes.pole_set_distance(cl, paper.SEC4["closed_loop"]),
         max_re=float(cl.real.max()),
         ours=", ".join(_c(z) for z in cl),
     )
@@ -254,7 +254,7 @@ def _roots_negative():
 
 @cache
 def _listing_ss():
-    Am, Bm, Cm, _ = controllability.matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
+    Am, Bm, Cm, _ = routes.matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
     return Am, Bm, Cm
 
 
@@ -918,5 +918,5 @@ def _shapes():
 
 def _three_ways():
     c = _ctx()
-    d = max(modal.pole_set_distance(r["poles"], c["gen"]["poles"]) for r in (c["conv"], c["res"]))
+    d = max(routes.pole_set_distance(r["poles"], c["gen"]["poles"]) for r in (c["conv"], c["res"]))
     return dict(value=d, ours="agree to < 1e-9 relative" if d < 1e-9 else f"differ by {d:.1e} relative")

@@ -8,11 +8,11 @@ import sympy as sp
 
 from qcar_sym import derivation as D
 from qcar_sym.analysis import linear
-from qcar_sym.analysis.controllability import matlab_ssdata
 from qcar_sym.formula.dimensions import format_dimension, term_dimensions
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.symbols import s, signal, sym, t
 from qcar_sym.paper import printed as paper
+from qcar_sym.paper import routes
 
 from . import GIVEN, NOT_REPRODUCIBLE, Rounds, Same, Spec, Zero
 
@@ -213,7 +213,7 @@ def _sec6_laplace():
 
 
 def _ssdata():
-    Am, _, Cm, _ = matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
+    Am, _, Cm, _ = routes.matlab_ssdata(paper.SEC6_MATLAB_TF["num"], paper.SEC6_MATLAB_TF["den"])
     return dict(value=(*Am[0], *Cm[0]), ours=f"A(1,:) = {_fmt(Am[0])}, C = {_fmt(Cm[0])}")
 
 
