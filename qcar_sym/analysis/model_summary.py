@@ -11,12 +11,13 @@ from __future__ import annotations
 import numpy as np
 
 from qcar_sym.models import get as get_model
+from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.vehicle import Vehicle
 
 from .lti import linear_model
 from .road_rms import rms as road_rms
 
-__all__ = ["analyse_model", "json_key", "parameter_table"]
+__all__ = ["analyse_model", "format_polynomial", "json_key", "parameter_table", "report_text"]
 
 
 def json_key(name: str, unit: str) -> str:
@@ -113,3 +114,70 @@ def analyse_model(
             "tracks": tracks,
         }
     return out
+
+
+def format_polynomial(coeffs, var: str = "s") -> str:
+    """``[a, b, c]`` -> ``"a s^2 + b s + c"`` with 6 significant digits, zeros dropped.
+
+    Examples
+    --------
+    >>> format_polynomial([6600.0, 0.0, -2.0, 1.8e9])
+    '6600 s^3 - 2 s + 1.8e+09'
+    """
+    n = len(coeffs) - 1
+    terms = []
+    for i, c in enumerate(coeffs):
+        if c == 0:
+            continue
+        p = n - i
+        mono = "" if p == 0 else (f" {var}" if p == 1 else f" {var}^{p}")
+        terms.append((c < 0, f"{abs(c):.6g}{mono}"))
+    if not terms:
+        return "0"
+    text = ("-" if terms[0][0] else "") + terms[0][1]
+    for neg, term in terms[1:]:
+        text += (" - " if neg else " + ") + term
+    return text
+
+
+def report_text(design: Vehicle | QuarterCar) -> str:
+    """Short human-readable report of one design: parameters, natural frequencies, poles, TFs.
+
+    ``design`` is a :class:`~qcar_sym.models.vehicle.Vehicle` of any model or a
+    :class:`~qcar_sym.models.params.QuarterCar` (the quarter model without tyre
+    damping).  A parameter whose default is 0 (an optional effect such as the tyre
+    damping ``ct``) is listed only when it is set.  Frequencies in rad/s (and Hz);
+    transfer functions from the road inputs first, then from the actuators.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.model_summary import report_text
+    >>> from qcar_sym.models.params import QuarterCar
+    >>> print(report_text(QuarterCar.paper()).splitlines()[8])
+      w1 = 6.5612 rad/s  (1.0442 Hz)
+    """
+    v = Vehicle.from_mapping("quarter", design.as_dict()) if isinstance(design, QuarterCar) else design
+    m = v.model
+    title = m.name.capitalize() + " car"
+    if m.name == "quarter":  # the quarter model's defaults are the paper's Tab. 1
+        title += " (paper Tab. 1)" if v == Vehicle.default(m) else ""
+    lines = [title, ""]
+    for p in m.parameters:
+        value = v.as_dict()[p.name]
+        if p.default == 0 and value == 0:
+            continue
+        lines.append(f"  {p.name:<3} {p.meaning:<32} {value:>12.6g} {p.unit}")
+    lm = linear_model(v)
+    lines += ["", "Undamped natural frequencies eig(K, M):"]
+    lines += [
+        f"  w{i + 1} = {wi:.4f} rad/s  ({wi / 6.283185307179586:.4f} Hz)"
+        for i, wi in enumerate(lm.natural_frequencies)
+    ]
+    lines += ["", "Poles (eigenvalues of A):"]
+    lines += [f"  {p.real:+.4f} {p.imag:+.4f}j rad/s" for p in lm.poles]
+    lines += ["", "Transfer functions (descending powers of s):"]
+    inputs = (*(i for i in m.input_names if i not in m.actuator_names), *m.actuator_names)
+    keys = [f"{o}/{i}" for i in inputs for o in m.coordinate_names]
+    for key, (num, den) in lm.transfer_functions(keys).items():
+        lines.append(f"  {key}: ({format_polynomial(num)}) / ({format_polynomial(den)})")
+    return "\n".join(lines)

@@ -291,13 +291,15 @@ def check_evaluable(car: QuarterCar) -> None:
     controllability matrix) are not finite in floating point (``--m1 1e-300``, ``--k2 1e300``)."""
     import numpy as np
 
-    from qcar_sym.analysis import linear
+    from qcar_sym.analysis.lti import linear_model
+    from qcar_sym.models.vehicle import Vehicle
 
     try:
         with np.errstate(all="ignore"):
-            w, u = linear.modes(car)
-            p = linear.poles(car)
-            a, b = linear.state_space(car)
+            lm = linear_model(Vehicle.from_mapping("quarter", car.as_dict()))
+            w, u, p = lm.natural_frequencies, lm.mode_shapes, lm.poles
+            a, bu, bw, _ = lm.state_space
+            b = np.hstack([bu, bw])
             powers = [np.linalg.matrix_power(a, k) @ b for k in range(4)]
             ok = all(np.all(np.isfinite(v)) for v in (w, u, p, *powers)) and bool(np.all(w > 0))
     except (ArithmeticError, np.linalg.LinAlgError):

@@ -8,12 +8,14 @@ ORDER = 10
 
 
 def run(args) -> int:
-    from qcar_sym.analysis.summary import analyse, report_text
+    from qcar_sym.analysis.model_summary import analyse_model, report_text
+    from qcar_sym.models.vehicle import Vehicle
 
     car = car_from_args(args)
+    vehicle = Vehicle.from_mapping("quarter", car.as_dict())
     with model_range(car, "the report is"):
-        check_finite(analyse(car), "result", car)  # the report prints the same numbers
-        text = report_text(car)
+        check_finite(analyse_model(vehicle), "result", car)  # the report prints the same numbers
+        text = report_text(vehicle)
     print(text)
     return 0
 
