@@ -23,6 +23,7 @@ import scipy.linalg as sla
 
 from qcar_sym.errors import UnknownName
 from qcar_sym.kernels import model as KM
+from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.symbols import GRAVITY
 from qcar_sym.models.vehicle import Vehicle
 
@@ -392,6 +393,24 @@ def _split_key(model, key: str) -> tuple[str, str]:
     return out, inp
 
 
-def linear_model(vehicle: Vehicle, g: float = GRAVITY) -> LinearModel:
-    """The :class:`LinearModel` of a vehicle (``g`` [m/s^2] scales tyre-load ratios)."""
+def linear_model(vehicle, g: float = GRAVITY) -> LinearModel:
+    """The :class:`LinearModel` of a design.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or QuarterCar
+        A :class:`~qcar_sym.models.vehicle.Vehicle` of any model, or a
+        :class:`~qcar_sym.models.params.QuarterCar` (the quarter model, ct = 0).
+    g : float
+        Gravity [m/s^2]; it scales the tyre-load ratios.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.lti import linear_model
+    >>> from qcar_sym.models.params import QuarterCar
+    >>> linear_model(QuarterCar.paper()).vehicle.as_dict()["ct"]
+    0.0
+    """
+    if isinstance(vehicle, QuarterCar):
+        vehicle = Vehicle.from_mapping("quarter", vehicle.as_dict())
     return LinearModel(vehicle, g)

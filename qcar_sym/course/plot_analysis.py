@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar_sym.analysis import frequency, linear
-from qcar_sym.analysis.lti import damping_of_poles
+from qcar_sym.analysis import frequency
+from qcar_sym.analysis.lti import linear_model
 from qcar_sym.models.params import QuarterCar
 
 __all__ = ["bode_magnitude", "mode_shape", "pole_map", "sweep_lines"]
@@ -17,7 +17,7 @@ __all__ = ["bode_magnitude", "mode_shape", "pole_map", "sweep_lines"]
 
 def pole_map(ax, car: QuarterCar, label: str = "poles") -> np.ndarray:
     """Fig. 2: poles in the complex plane [rad/s]."""
-    p = linear.poles(car)
+    p = linear_model(car).poles
     _ = ax.plot(p.real, p.imag, "x", ms=9, mew=2, label=label)
     ax.axvline(0, color="0.6", lw=0.8)
     ax.set_xlabel("Re(p) [rad/s]")
@@ -28,7 +28,7 @@ def pole_map(ax, car: QuarterCar, label: str = "poles") -> np.ndarray:
 
 def mode_shape(ax, car: QuarterCar, mode: int = 1) -> np.ndarray:
     """Fig. 3: the undamped mode shape (body and wheel amplitude), mass-normalised."""
-    _, u = linear.modes(car)
+    u = linear_model(car).mode_shapes
     v = u[:, mode - 1]
     _ = ax.plot([0, 1], v, "o-", lw=2)
     ax.axhline(0, color="0.6", lw=0.8)
@@ -63,4 +63,4 @@ def sweep_lines(ax, result: dict, quantity: str, name: str, modes=(1, 2)) -> Non
 
 def damping_summary(car: QuarterCar) -> list[tuple[int, float, float, float]]:
     """(mode, wn, zeta, wd) rows used in the captions of the pole figures."""
-    return [(r.mode, r.wn, r.zeta, r.wd) for r in damping_of_poles(linear.poles(car))]
+    return [(r.mode, r.wn, r.zeta, r.wd) for r in linear_model(car).damping]
