@@ -33,6 +33,8 @@ __all__ = [
     "OutputMatrices",
     "PoleDamping",
     "damping_of_poles",
+    "hurwitz_matrix",
+    "hurwitz_minors",
     "linear_model",
     "pole_order",
     "sort_poles",
@@ -343,22 +345,42 @@ class LinearModel:
         return bool(all(m > 0 for m in hurwitz_minors(self.characteristic_polynomial())))
 
 
-def hurwitz_minors(c) -> list[float]:
-    """Leading principal minors of the Hurwitz matrix of the polynomial ``c`` (descending, c[0] > 0).
+def hurwitz_matrix(c) -> np.ndarray:
+    """The n x n Hurwitz matrix of the polynomial ``c`` (descending powers, degree n).
 
-    Computed on the polynomial scaled to a unit root radius, so that the minors are
-    of order one; their signs are those of the unscaled minors.
+    Entry (i, j) (1-based) is ``c[2j - i]`` (zero outside 0..n).
+
+    Examples
+    --------
+    >>> hurwitz_matrix([1.0, 2.0, 3.0]).tolist()
+    [[2.0, 0.0], [1.0, 3.0]]
     """
     c = np.asarray(c, dtype=float)
     n = len(c) - 1
-    rho = abs(c[-1] / c[0]) ** (1.0 / n)
-    c = c / c[0] / rho ** np.arange(n + 1)
     H = np.zeros((n, n))
     for i in range(n):
         for j in range(n):
             k = 2 * (j + 1) - (i + 1)
             if 0 <= k <= n:
                 H[i, j] = c[k]
+    return H
+
+
+def hurwitz_minors(c) -> list[float]:
+    """Leading principal minors of the Hurwitz matrix of the polynomial ``c`` (descending, c[0] > 0).
+
+    Computed on the polynomial scaled to a unit root radius, so that the minors are
+    of order one; their signs are those of the unscaled minors.
+
+    Examples
+    --------
+    >>> [m > 0 for m in hurwitz_minors([1.0, 3.0, 2.0])]
+    [True, True]
+    """
+    c = np.asarray(c, dtype=float)
+    n = len(c) - 1
+    rho = abs(c[-1] / c[0]) ** (1.0 / n)
+    H = hurwitz_matrix(c / c[0] / rho ** np.arange(n + 1))
     return [float(np.linalg.det(H[:k, :k])) for k in range(1, n + 1)]
 
 

@@ -13,7 +13,6 @@ from . import Spec, compiled
 
 __all__ = [
     "ctrb_det",
-    "hurwitz",
     "natural_frequencies_squared",
     "natural_frequency_log_sensitivity",
     "obsv_det",
@@ -34,12 +33,6 @@ def natural_frequencies_squared() -> Callable:
         "quarter.natural_frequencies_squared",
         lambda: Spec(list(_X().natural_frequencies_squared()), (2,)),
     )[0]
-
-
-@cache
-def hurwitz() -> Callable:
-    """Kernel: (..., 4) Hurwitz minors H1..H4 of det Z(s)."""
-    return compiled("quarter.hurwitz", lambda: Spec(list(_X().hurwitz_determinants()), (4,)))[0]
 
 
 @cache
