@@ -178,8 +178,10 @@ def test_controllability_and_observability(car):
     np.testing.assert_allclose(res["Qc"], control.ctrb(A, B[:, [0]]), rtol=1e-12)
     np.testing.assert_allclose(res["Qo"], control.obsv(A, np.eye(4)[:1]), rtol=1e-12)
     assert res["rank_Qc"] == 4 and res["rank_Qo"] == 4
-    np.testing.assert_allclose(res["det_Qc"], np.linalg.det(res["Qc"]), rtol=1e-6)
-    np.testing.assert_allclose(res["det_Qo"], np.linalg.det(res["Qo"]), rtol=1e-6)
+    # independent: the symbolic determinants of the derivation at this car
+    at = {sym(n): v for n, v in car.as_dict().items()}
+    np.testing.assert_allclose(res["det_Qc"], float(X.ctrb_det("fa").subs(at)), rtol=1e-6)
+    np.testing.assert_allclose(res["det_Qo"], float(X.obsv_det("zk").subs(at)), rtol=1e-6)
 
 
 def test_rank_lost_only_on_the_boundary():

@@ -10,12 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar_sym.kernels import analysis as KA
-from qcar_sym.kernels import output_matrices
-from qcar_sym.models.params import QuarterCar
-from qcar_sym.models.quarter_names import INPUTS
+from qcar_sym.errors import UnknownName
 
-from . import linear
+from .lti import LinearModel, linear_model
 
 __all__ = ["ctrb", "obsv", "physical", "rank"]
 
@@ -44,17 +41,46 @@ def rank(X: np.ndarray) -> int:
     return int(np.linalg.matrix_rank(X))
 
 
-def physical(car: QuarterCar, input_name: str = "fa", output_name: str = "zk") -> dict:
-    """Ranks and symbolic determinants for the physical state space of one input/output."""
-    A, B = linear.state_space(car)
-    C, _ = output_matrices(output_name)(*car.as_tuple())
-    Qc = ctrb(A, B[:, [INPUTS.index(input_name)]])
-    Qo = obsv(A, C)
+def physical(design, input_name: str = "fa", output_name: str = "zk") -> dict:
+    """Controllability from one actuator and observability from one output, physical state.
+
+    Parameters
+    ----------
+    design : Vehicle, QuarterCar or LinearModel
+        The design (any model; the state is that of
+        :class:`~qcar_sym.analysis.lti.LinearModel`, for the quarter car (zk, zp, zk', zp')).
+    input_name : str
+        An actuator of the model (the quarter car: ``"fa"``).
+    output_name : str
+        An output of the model (e.g. ``"zk"``).
+
+    Returns
+    -------
+    dict
+        ``Qc`` (eq. 26) and ``Qo`` (eq. 27), their ranks ``rank_Qc``, ``rank_Qo``
+        (:func:`rank`) and determinants ``det_Qc``, ``det_Qo``.
+
+    Examples
+    --------
+    >>> from qcar_sym.models.params import QuarterCar
+    >>> res = physical(QuarterCar.paper(), "fa", "zk")
+    >>> res["rank_Qc"], res["rank_Qo"], res["Qc"][0, 1]
+    (4, 4, 0.005)
+    """
+    lm = design if isinstance(design, LinearModel) else linear_model(design)
+    A, Bu, *_ = lm.state_space
+    names = lm.model.actuator_names
+    if input_name not in names:
+        raise UnknownName(
+            f"unknown actuator {input_name!r} of model {lm.model.name!r}; known: {', '.join(names)}"
+        )
+    Qc = ctrb(A, Bu[:, [names.index(input_name)]])
+    Qo = obsv(A, lm.outputs((output_name,)).Cx)
     return {
         "Qc": Qc,
         "Qo": Qo,
         "rank_Qc": rank(Qc),
         "rank_Qo": rank(Qo),
-        "det_Qc": float(KA.ctrb_det(input_name)(*car.as_tuple())),
-        "det_Qo": float(KA.obsv_det(output_name)(*car.as_tuple())),
+        "det_Qc": float(np.linalg.det(Qc)),
+        "det_Qo": float(np.linalg.det(Qo)),
     }

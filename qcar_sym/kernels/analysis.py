@@ -12,10 +12,8 @@ from functools import cache
 from . import Spec, compiled
 
 __all__ = [
-    "ctrb_det",
     "natural_frequencies_squared",
     "natural_frequency_log_sensitivity",
-    "obsv_det",
     "pole_sensitivity",
 ]
 
@@ -33,18 +31,6 @@ def natural_frequencies_squared() -> Callable:
         "quarter.natural_frequencies_squared",
         lambda: Spec(list(_X().natural_frequencies_squared()), (2,)),
     )[0]
-
-
-@cache
-def ctrb_det(input_name: str = "fa") -> Callable:
-    """Kernel: determinant of the controllability matrix of one input."""
-    return compiled(f"quarter.ctrb_det.{input_name}", lambda: Spec([_X().ctrb_det(input_name)], ()))[0]
-
-
-@cache
-def obsv_det(output_name: str = "zk") -> Callable:
-    """Kernel: determinant of the observability matrix of one output."""
-    return compiled(f"quarter.obsv_det.{output_name}", lambda: Spec([_X().obsv_det(output_name)], ()))[0]
 
 
 @cache
