@@ -12,10 +12,8 @@ import numpy as np
 from qcar_sym.errors import InputError
 from qcar_sym.kernels import analysis as KA
 from qcar_sym.models.params import QuarterCar
-from qcar_sym.models.symbols import PARAMETERS
 
-from . import linear
-from .lti import damping_of_poles
+from .lti import linear_model
 
 __all__ = ["damped_log_sensitivity", "sweep", "undamped_log_sensitivity"]
 
@@ -29,7 +27,7 @@ def damped_log_sensitivity(car: QuarterCar) -> dict[str, np.ndarray]:
     """(2, 5) arrays of d ln|p| / d ln theta and d ln zeta / d ln theta per mode."""
     theta = np.array(car.as_tuple())
     wn, zeta = np.empty((2, 5)), np.empty((2, 5))
-    for i, row in enumerate(damping_of_poles(linear.poles(car))):
+    for i, row in enumerate(linear_model(car).damping):
         p = row.pole
         dp = KA.pole_sensitivity()(p, *car.as_tuple())  # dp/d theta, 5 entries
         mod = abs(p)
@@ -40,20 +38,47 @@ def damped_log_sensitivity(car: QuarterCar) -> dict[str, np.ndarray]:
     return {"wn": wn, "zeta": zeta}
 
 
-def sweep(car: QuarterCar, name: str, span: float = 0.3, n: int = 13) -> dict[str, np.ndarray]:
-    """Vary one parameter by +/- span (fraction) and record w (undamped), |p| and zeta."""
-    if name not in PARAMETERS:
-        raise KeyError(f"unknown parameter {name!r}; choose one of {', '.join(PARAMETERS)}")
+def sweep(design, name: str, span: float = 0.3, n: int = 13) -> dict[str, np.ndarray]:
+    """Vary one parameter by +/- span and record w (undamped), |p| and zeta per mode.
+
+    Parameters
+    ----------
+    design : Vehicle or QuarterCar
+        The design (any model; a ``QuarterCar`` is the quarter model, ct = 0).
+    name : str
+        A parameter of the model.
+    span : float
+        Relative half-width of the sweep, in (0, 1) (0.3: -30 % .. +30 %).
+    n : int
+        Number of values, evenly spaced factors ``1 - span .. 1 + span``.
+
+    Returns
+    -------
+    dict
+        ``factor`` (n,), and ``w``, ``wn`` [rad/s] and ``zeta`` (n, modes), modes as
+        :attr:`qcar_sym.analysis.lti.LinearModel.damping`.
+
+    Examples
+    --------
+    >>> from qcar_sym.models.params import QuarterCar
+    >>> res = sweep(QuarterCar.paper(), "cs", 0.3, 3)
+    >>> [f"{z:.4f}" for z in res["zeta"][:, 0]]
+    ['0.3957', '0.5739', '0.7633']
+    """
+    vehicle = linear_model(design).vehicle
+    if name not in vehicle.model.parameter_names:
+        names = ", ".join(vehicle.model.parameter_names)
+        raise KeyError(f"unknown parameter {name!r}; choose one of {names}")
     if not 0 < span < 1:
         raise InputError("span must be in (0, 1)")
     factors = np.linspace(1 - span, 1 + span, n)
-    w = np.empty((n, 2))
-    wn = np.empty((n, 2))
-    zeta = np.empty((n, 2))
+    modes = len(vehicle.model.coordinates)
+    w, wn, zeta = (np.empty((n, modes)) for _ in range(3))
+    base = vehicle.as_dict()[name]
     for j, f in enumerate(factors):
-        c = car.replace(**{name: getattr(car, name) * f})
-        w[j] = linear.modes(c)[0]
-        rows = damping_of_poles(linear.poles(c))
+        lm = linear_model(vehicle.replace(**{name: base * f}))
+        w[j] = lm.natural_frequencies
+        rows = lm.damping
         wn[j] = [r.wn for r in rows]
         zeta[j] = [r.zeta for r in rows]
     return {"factor": factors, "w": w, "wn": wn, "zeta": zeta}
