@@ -10,7 +10,7 @@ from hypothesis import assume, given
 
 from qcar_sym import QuarterCar
 from qcar_sym.analysis import controllability, frequency, linear, sensitivity, stability
-from qcar_sym.analysis.lti import damping_of_poles
+from qcar_sym.analysis.lti import linear_model
 from qcar_sym.derivation import analysis as X
 from qcar_sym.models.symbols import sym
 from qcar_sym.paper import printed as paper
@@ -82,7 +82,8 @@ def test_modes_agree_with_a_direct_eigensolve(car):
     M, _, K, _ = linear.matrices(car)
     w2, v = np.linalg.eig(np.linalg.solve(M, K))
     order = np.argsort(w2)
-    w, u = linear.modes(car)
+    lm = linear_model(car)
+    w, u = lm.natural_frequencies, lm.mode_shapes
     np.testing.assert_allclose(w, np.sqrt(w2[order].real), rtol=1e-9)
     np.testing.assert_allclose(u.T @ M @ u, np.eye(2), atol=1e-9)
     for i in range(2):
@@ -212,16 +213,18 @@ def test_sensitivities_match_finite_differences(car):
 
     und = sensitivity.undamped_log_sensitivity(car)
     dam = sensitivity.damped_log_sensitivity(car)
-    rows0 = damping_of_poles(linear.poles(car))
+    rows0 = linear_model(car).damping
     # overdamped mode: zeta of a real pair is not differentiable the same way (discard the example)
     assume(not any(abs(r.pole.imag) < 1e-6 * r.wn for r in rows0))
     h = 1e-4  # central differences: truncation ~h^2, round-off ~1e-13/h
     for j, name in enumerate(PARAMETERS):
         up = car.replace(**{name: getattr(car, name) * (1 + h)})
         dn = car.replace(**{name: getattr(car, name) * (1 - h)})
-        fd_w = (np.log(linear.modes(up)[0]) - np.log(linear.modes(dn)[0])) / (2 * h)
+        fd_w = (
+            np.log(linear_model(up).natural_frequencies) - np.log(linear_model(dn).natural_frequencies)
+        ) / (2 * h)
         np.testing.assert_allclose(und[:, j], fd_w, atol=1e-6)
-        ru, rd = damping_of_poles(linear.poles(up)), damping_of_poles(linear.poles(dn))
+        ru, rd = linear_model(up).damping, linear_model(dn).damping
         fd_wn = [(np.log(ru[i].wn) - np.log(rd[i].wn)) / (2 * h) for i in range(2)]
         fd_z = [(np.log(ru[i].zeta) - np.log(rd[i].zeta)) / (2 * h) for i in range(2)]
         # central differences carry an O(h^2) truncation error scaled by the curvature,
@@ -259,7 +262,7 @@ def test_damping_table_routes():
 
 
 def test_overdamped_mode_is_reported_as_a_real_pair():
-    rows = damping_of_poles(linear.poles(QuarterCar.paper().replace(cs=30000.0)))
+    rows = linear_model(QuarterCar.paper().replace(cs=30000.0)).damping
     assert rows[0].wd == 0.0 and rows[0].zeta > 1
     p = np.linalg.eigvals(linear.state_space(QuarterCar.paper().replace(cs=30000.0))[0])
     real = np.sort(p.real[np.abs(p.imag) < 1e-9])[::-1]  # the two real poles

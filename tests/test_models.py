@@ -4,6 +4,7 @@ mpmath and the paper's quarter car; laws as property tests (issue 9)."""
 import mpmath
 import numpy as np
 import pytest
+import scipy.linalg as sla
 import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -11,7 +12,7 @@ from hypothesis import strategies as st
 from qcar_sym import derivation as D
 from qcar_sym import models
 from qcar_sym.analysis import linear
-from qcar_sym.analysis.lti import linear_model
+from qcar_sym.analysis.lti import linear_model, sort_poles
 from qcar_sym.derivation import model as DM
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.vehicle import Vehicle
@@ -71,10 +72,13 @@ def test_quarter_with_ct_zero_gives_todays_numbers_exactly():
         n0, d0 = linear.transfer_function(car, key)
         np.testing.assert_array_equal(num, np.trim_zeros(n0, "f"))
         np.testing.assert_array_equal(den, d0)
-    np.testing.assert_allclose(lm.poles, linear.poles(car), rtol=1e-12)
-    w0, u0 = linear.modes(car)
-    np.testing.assert_allclose(lm.natural_frequencies, w0, rtol=1e-12)
-    np.testing.assert_allclose(lm.mode_shapes, u0, rtol=1e-10)
+    # independent: the eigenvalues of the paper's first-order form, eig(K, M) by SciPy
+    A, _ = linear.state_space(car)
+    np.testing.assert_allclose(lm.poles, sort_poles(np.linalg.eigvals(A)), rtol=1e-12)
+    M, _, K, _ = linear.matrices(car)
+    w2, u0 = sla.eigh(K, M)
+    np.testing.assert_allclose(lm.natural_frequencies, np.sqrt(w2), rtol=1e-12)
+    np.testing.assert_allclose(np.abs(lm.mode_shapes), np.abs(u0), rtol=1e-10)
 
 
 def test_half_car_mass_and_stiffness_typed_by_hand():

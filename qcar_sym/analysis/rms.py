@@ -17,6 +17,7 @@ from functools import cache
 import numpy as np
 
 from qcar_sym.analysis import linear
+from qcar_sym.analysis.lti import linear_model
 from qcar_sym.errors import InputError, UnknownName
 from qcar_sym.models.params import QuarterCar, check_arrays
 from qcar_sym.models.quarter_names import RMS_OUTPUTS
@@ -314,7 +315,7 @@ def rms_by_quadrature(
 
     _positive_damping(car)
     out = {}
-    poles = linear.poles(car)
+    poles = linear_model(car).poles
     for name in RMS_OUTPUTS:
         num, den = linear.transfer_function(car, _TF[name])
         num = np.trim_zeros(num, "f")
@@ -339,7 +340,7 @@ def rms_by_quadrature(
 def _quadrature_edges(car: QuarterCar) -> list[float]:
     """Break points around each resonance: damped frequency +- geometric multiples of its half-width."""
     pts = {0.0}
-    for p in linear.poles(car):
+    for p in linear_model(car).poles:
         wd, hw = abs(p.imag), abs(p.real)
         if wd == 0:
             pts.update({hw / 10, hw, 10 * hw})

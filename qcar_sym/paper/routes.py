@@ -10,7 +10,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from qcar_sym.analysis import linear
-from qcar_sym.analysis.lti import damping_of_poles, pole_order, sort_poles
+from qcar_sym.analysis.lti import linear_model, pole_order, sort_poles
 from qcar_sym.models.params import QuarterCar
 
 __all__ = [
@@ -207,8 +207,8 @@ def damping_table(car: QuarterCar) -> list[dict]:
     * ``sdof``: one-degree-of-freedom estimates (eq. 15-17), sqrt(k1/m1),
       cs/(2 sqrt(k1 m1)) and sqrt(k2/m2), cs/(2 sqrt(k2 m2)).
     """
-    w, _ = linear.modes(car)
-    rows = damping_of_poles(linear.poles(car))
+    lm = linear_model(car)
+    w, rows = lm.natural_frequencies, lm.damping
     sdof_w = (np.sqrt(car.k1 / car.m1), np.sqrt(car.k2 / car.m2))
     sdof_z = (car.cs / (2 * np.sqrt(car.k1 * car.m1)), car.cs / (2 * np.sqrt(car.k2 * car.m2)))
     out = []

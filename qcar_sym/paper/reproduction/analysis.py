@@ -8,6 +8,7 @@ from functools import cache
 import numpy as np
 
 from qcar_sym.analysis import controllability, linear, sensitivity, stability
+from qcar_sym.analysis.lti import linear_model
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.symbols import PARAMETERS
 from qcar_sym.paper import printed as paper
@@ -38,12 +39,13 @@ def _f(x) -> float:
 @cache
 def _ctx() -> dict:
     car = QuarterCar.paper()
-    w, u = linear.modes(car)
+    lm = linear_model(car)
+    w, u = lm.natural_frequencies, lm.mode_shapes
     return dict(
         car=car,
         w=w,
         u=u,
-        p=linear.poles(car),
+        p=lm.poles,
         conv=routes.poles_by_convolution(car),
         res=routes.poles_by_residue(car),
         gen=routes.poles_by_generalised_eig(car),
