@@ -79,7 +79,7 @@ def test_convolution_route_is_det_z_by_hand():
 
 @given(cars())
 def test_modes_agree_with_a_direct_eigensolve(car):
-    M, _, K, _ = linear.matrices(car)
+    M, _, K, *_ = linear_model(car).matrices
     w2, v = np.linalg.eig(np.linalg.solve(M, K))
     order = np.argsort(w2)
     lm = linear_model(car)
@@ -98,7 +98,7 @@ def test_modes_agree_with_a_direct_eigensolve(car):
 
 def test_generalised_eigenvectors_satisfy_the_quadratic_eigenproblem():
     car = QuarterCar.paper()
-    M, C, K, _ = linear.matrices(car)
+    M, C, K, *_ = linear_model(car).matrices
     g = routes.poles_by_generalised_eig(car)
     for lam, v in zip(g["poles"], g["vectors"].T, strict=True):
         q = v[:2]

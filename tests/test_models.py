@@ -75,7 +75,7 @@ def test_quarter_with_ct_zero_gives_todays_numbers_exactly():
     # independent: the eigenvalues of the paper's first-order form, eig(K, M) by SciPy
     A, _ = linear.state_space(car)
     np.testing.assert_allclose(lm.poles, sort_poles(np.linalg.eigvals(A)), rtol=1e-12)
-    M, _, K, _ = linear.matrices(car)
+    M, _, K, *_ = lm.matrices
     w2, u0 = sla.eigh(K, M)
     np.testing.assert_allclose(lm.natural_frequencies, np.sqrt(w2), rtol=1e-12)
     np.testing.assert_allclose(np.abs(lm.mode_shapes), np.abs(u0), rtol=1e-10)

@@ -1,8 +1,8 @@
-"""The quarter car's matrices in the paper's coordinates: M, C, K, (A, B), transfer functions.
+"""The quarter car in the paper's coordinates: state space (A, B), transfer functions.
 
 Thin layer over :mod:`qcar_sym.kernels` for a single :class:`QuarterCar` (SI units
 throughout): the state (zk, zp, zk', zp') driven by (fa, zr) as eq. 20-22 print it, and
-eq. 25.  Poles, modes and damping are the model family's
+eq. 25.  M, C, K, poles, modes and damping are the model family's
 (:class:`qcar_sym.analysis.lti.LinearModel`).
 """
 
@@ -15,15 +15,9 @@ from qcar_sym.models.params import QuarterCar
 
 __all__ = [
     "characteristic_polynomial",
-    "matrices",
     "state_space",
     "transfer_function",
 ]
-
-
-def matrices(car: QuarterCar) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Numeric M, C, K and input matrix E of ``M z'' + C z' + K z = E (fa, zr)``."""
-    return kernels.mck()(*car.as_tuple())
 
 
 def state_space(car: QuarterCar) -> tuple[np.ndarray, np.ndarray]:

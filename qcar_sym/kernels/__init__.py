@@ -33,7 +33,6 @@ __all__ = [
     "characteristic_polynomial",
     "compiled",
     "lambdify_array",
-    "mck",
     "output_matrices",
     "polynomial_pairs_kernel",
     "state_space",
@@ -299,25 +298,6 @@ def characteristic_polynomial() -> Callable:
         return Spec(D.characteristic_polynomial().all_coeffs(), (5,))
 
     return compiled("quarter.characteristic_polynomial", build)[0]
-
-
-@cache
-def mck() -> Callable:
-    """Kernel returning ``(M, C, K, E)``, each (..., 2, 2) (eq. 3-6)."""
-
-    def build():
-        from .. import derivation as D
-
-        return Spec([e for m in D.mck() for e in m], (16,))
-
-    f, _ = compiled("quarter.mck", build)
-
-    def kernel(*p):
-        v = f(*p)
-        b = v.shape[:-1]
-        return tuple(v[..., 4 * i : 4 * i + 4].reshape(*b, 2, 2) for i in range(4))
-
-    return kernel
 
 
 @cache

@@ -189,7 +189,7 @@ def poles_by_generalised_eig(car: QuarterCar) -> dict[str, np.ndarray]:
     Returns the poles and eigenvectors (columns, each scaled so its largest component
     is 1), both sorted low mode first.
     """
-    M, C, K, _ = linear.matrices(car)
+    M, C, K, *_ = linear_model(car).matrices
     Z, eye = np.zeros((2, 2)), np.eye(2)
     Aa = np.block([[Z, eye], [-K, Z]])
     Bb = np.block([[eye, Z], [C, M]])
