@@ -9,6 +9,8 @@ from hypothesis import given
 from qcar_sym import QuarterCar, kernels
 from qcar_sym import derivation as D
 from qcar_sym.analysis import linear
+from qcar_sym.analysis.lti import linear_model
+from qcar_sym.kernels import model as KM
 
 M1, M2, CS, K1, K2 = 200.0, 33.0, 1600.0, 9000.0, 200000.0
 
@@ -17,7 +19,7 @@ def test_denominator_at_tab1_by_hand():
     # det(M s^2 + C s + K) expanded by hand: m1 m2, (m1+m2) cs, k2 m1 + (m1+m2) k1, k2 cs, k2 k1
     expected = [M1 * M2, (M1 + M2) * CS, K2 * M1 + (M1 + M2) * K1, K2 * CS, K2 * K1]
     assert expected == [6600, 372800, 42097000, 3.2e8, 1.8e9]
-    got = linear.characteristic_polynomial(QuarterCar.paper())
+    got = linear_model(QuarterCar.paper()).characteristic_polynomial()
     np.testing.assert_allclose(got, expected, rtol=1e-15)
     for key in D.TRANSFER_FUNCTIONS:
         np.testing.assert_allclose(linear.transfer_function(QuarterCar.paper(), key)[1], expected)
@@ -73,9 +75,9 @@ def test_kernels_agree_with_python_control_ss2tf(car):
 def test_batch_equals_one_at_a_time():
     rng = np.random.default_rng(1)
     P = random_designs(rng, 200)
-    for kern in (kernels.characteristic_polynomial(),):
-        batch = kern(*P)
-        single = np.array([kern(*(p[i] for p in P)) for i in range(200)])
+    for kern in (KM.characteristic_polynomial("quarter"),):
+        batch = kern(*P, 0.0)
+        single = np.array([kern(*(p[i] for p in P), 0.0) for i in range(200)])
         np.testing.assert_array_equal(batch, single)
     for key in D.TRANSFER_FUNCTIONS:
         nb, db = kernels.transfer_function(key)(*P)
@@ -98,14 +100,16 @@ def test_kernels_broadcast_and_handle_a_million_designs():
     # broadcasting: a grid of m1 against scalars of the rest
     m1 = np.linspace(100, 300, 7)[:, None]
     cs = np.linspace(1000, 2000, 3)[None, :]
-    den = kernels.characteristic_polynomial()(m1, 33.0, cs, 9000.0, 2e5)
+    den = KM.characteristic_polynomial("quarter")(m1, 33.0, cs, 9000.0, 2e5, 0.0)
     assert den.shape == (7, 3, 5)
     np.testing.assert_allclose(den[..., 0], m1 * 33.0 * np.ones((1, 3)))
 
 
 def test_kernel_argument_count_is_checked():
+    with pytest.raises(TypeError, match="takes 6 arguments"):
+        KM.characteristic_polynomial("quarter")(1.0, 2.0)
     with pytest.raises(TypeError, match="takes 5 arguments"):
-        kernels.characteristic_polynomial()(1.0, 2.0)
+        kernels.state_space()(1.0, 2.0)
 
 
 def test_unknown_transfer_function_names_the_choices():

@@ -14,7 +14,6 @@ from qcar_sym import kernels
 from qcar_sym.models.params import QuarterCar
 
 __all__ = [
-    "characteristic_polynomial",
     "state_space",
     "transfer_function",
 ]
@@ -28,8 +27,3 @@ def state_space(car: QuarterCar) -> tuple[np.ndarray, np.ndarray]:
 def transfer_function(car: QuarterCar, key: str) -> tuple[np.ndarray, np.ndarray]:
     """Coefficients (num, den) of ``"output/input"``, descending powers of s."""
     return kernels.transfer_function(key)(*car.as_tuple())
-
-
-def characteristic_polynomial(car: QuarterCar) -> np.ndarray:
-    """Coefficients of det(M s^2 + C s + K), descending (the denominator of eq. 25)."""
-    return kernels.characteristic_polynomial()(*car.as_tuple())

@@ -30,7 +30,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Spec",
-    "characteristic_polynomial",
     "compiled",
     "lambdify_array",
     "output_matrices",
@@ -286,18 +285,6 @@ def _tf(key: str):
     from .. import derivation as D
 
     return D.transfer_function(key)
-
-
-@cache
-def characteristic_polynomial() -> Callable:
-    """Kernel returning det Z(s) coefficients (..., 5), descending powers of s."""
-
-    def build():
-        from .. import derivation as D
-
-        return Spec(D.characteristic_polynomial().all_coeffs(), (5,))
-
-    return compiled("quarter.characteristic_polynomial", build)[0]
 
 
 @cache
