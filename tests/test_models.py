@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 from qcar_sym import derivation as D
 from qcar_sym import models
 from qcar_sym.analysis import linear
-from qcar_sym.analysis.lti import linear_model, sort_poles
+from qcar_sym.analysis.lti import linear_model
+from qcar_sym.analysis.poles import sort_poles
 from qcar_sym.derivation import model as DM
 from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.vehicle import Vehicle

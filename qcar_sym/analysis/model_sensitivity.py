@@ -19,7 +19,7 @@ import scipy.linalg as sla
 from qcar_sym.kernels import model as KM
 from qcar_sym.models.vehicle import Vehicle
 
-from .lti import damping_of_poles
+from .poles import damping_of_poles
 from .road_rms import rms_batch
 
 __all__ = ["Sensitivity", "log_sensitivities"]

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .lti import LinearModel, hurwitz_matrix, linear_model, sort_poles
+from .lti import LinearModel, linear_model
+from .poles import hurwitz_matrix, sort_poles
 
 __all__ = [
     "closed_loop_poles",

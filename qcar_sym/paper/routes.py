@@ -10,7 +10,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from qcar_sym.analysis import linear
-from qcar_sym.analysis.lti import linear_model, pole_order, sort_poles
+from qcar_sym.analysis.lti import linear_model
+from qcar_sym.analysis.poles import pole_order, sort_poles
 from qcar_sym.models.params import QuarterCar
 
 __all__ = [
