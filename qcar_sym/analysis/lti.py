@@ -23,40 +23,17 @@ import scipy.linalg as sla
 
 from qcar_sym.errors import UnknownName
 from qcar_sym.kernels import model as KM
+from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.symbols import GRAVITY
 from qcar_sym.models.vehicle import Vehicle
 
-from .rms import GRAVITY
+from .poles import DampingRow, PoleDamping, damping_of_poles, hurwitz_minors, sort_poles
 
 __all__ = [
-    "DampingRow",
     "LinearModel",
     "OutputMatrices",
-    "PoleDamping",
     "linear_model",
 ]
-
-
-@dataclass(frozen=True)
-class DampingRow:
-    """One mode: natural frequency ``wn`` [rad/s], damping ratio ``zeta``, damped ``wd`` [rad/s].
-
-    A complex pair p, p* gives |p|, -Re p/|p|, Im p; an overdamped mode (two real poles
-    p1, p2) the equivalent sqrt(p1 p2), -(p1 + p2)/(2 wn) >= 1 and wd = 0.
-    """
-
-    mode: int
-    wn: float
-    zeta: float
-    wd: float
-
-
-@dataclass(frozen=True)
-class PoleDamping:
-    """Per pole, as python-control's ``damp`` reports it: wn = |p|, zeta = -Re p / |p|."""
-
-    pole: complex
-    wn: float
-    zeta: float
 
 
 @dataclass(frozen=True)
@@ -68,28 +45,6 @@ class OutputMatrices:
     Du: np.ndarray
     Dw: np.ndarray
     Er: np.ndarray
-
-
-def sort_poles(p: np.ndarray) -> np.ndarray:
-    """Order poles by modulus (low mode first), positive imaginary part first."""
-    p = np.asarray(p, dtype=complex)
-    return p[np.lexsort((-p.imag, np.round(np.abs(p), 9)))]
-
-
-def damping_of_poles(p: np.ndarray) -> list[DampingRow]:
-    """Modes from poles: complex pairs and size-ordered pairs of real poles, low mode first."""
-    p = np.asarray(p, dtype=complex)
-    tol = 1e-9 * max(np.abs(p).max(), 1e-300)
-    pairs = [(q, np.conj(q)) for q in p if q.imag > tol]
-    real = np.sort(p.real[np.abs(p.imag) <= tol])[::-1]
-    pairs += [(complex(real[i]), complex(real[i + 1])) for i in range(0, len(real) - 1, 2)]
-    rows = []
-    for a, b in pairs:
-        wn = float(np.sqrt((a * b).real))
-        zeta = float(-(a + b).real / (2 * wn)) + 0.0 if wn > 0 else float("nan")
-        rows.append((wn, zeta, float(abs(a.imag))))
-    rows.sort(key=lambda r: r[0])
-    return [DampingRow(i + 1, *r) for i, r in enumerate(rows)]
 
 
 @dataclass(frozen=True)
@@ -147,7 +102,15 @@ class LinearModel:
 
     @cached_property
     def poles(self) -> np.ndarray:
-        """Eigenvalues of A [rad/s], low modulus first."""
+        """Eigenvalues of A [rad/s], low modulus first.
+
+        Without damping (C = 0) the poles are exactly +/- j w of ``M s^2 + K = 0``
+        (:attr:`natural_frequencies`); they are returned as such, free of eigensolver
+        round-off.
+        """
+        if not np.any(self.matrices[1]):
+            w = self.natural_frequencies
+            return sort_poles(np.concatenate([1j * w, -1j * w]))
         return sort_poles(np.linalg.eigvals(self.state_space[0]))
 
     @cached_property
@@ -326,25 +289,6 @@ def _ss2tf_num(A: np.ndarray, B: np.ndarray, C: np.ndarray, D: np.ndarray, den: 
     return num
 
 
-def hurwitz_minors(c) -> list[float]:
-    """Leading principal minors of the Hurwitz matrix of the polynomial ``c`` (descending, c[0] > 0).
-
-    Computed on the polynomial scaled to a unit root radius, so that the minors are
-    of order one; their signs are those of the unscaled minors.
-    """
-    c = np.asarray(c, dtype=float)
-    n = len(c) - 1
-    rho = abs(c[-1] / c[0]) ** (1.0 / n)
-    c = c / c[0] / rho ** np.arange(n + 1)
-    H = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            k = 2 * (j + 1) - (i + 1)
-            if 0 <= k <= n:
-                H[i, j] = c[k]
-    return [float(np.linalg.det(H[:k, :k])) for k in range(1, n + 1)]
-
-
 def _pbh_rank(A: np.ndarray, B: np.ndarray, tol: float = 1e-9) -> int:
     """Rank of the controllability matrix of (A, B) by the Popov-Belevitch-Hautus test.
 
@@ -376,6 +320,24 @@ def _split_key(model, key: str) -> tuple[str, str]:
     return out, inp
 
 
-def linear_model(vehicle: Vehicle, g: float = GRAVITY) -> LinearModel:
-    """The :class:`LinearModel` of a vehicle (``g`` [m/s^2] scales tyre-load ratios)."""
+def linear_model(vehicle, g: float = GRAVITY) -> LinearModel:
+    """The :class:`LinearModel` of a design.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or QuarterCar
+        A :class:`~qcar_sym.models.vehicle.Vehicle` of any model, or a
+        :class:`~qcar_sym.models.params.QuarterCar` (the quarter model, ct = 0).
+    g : float
+        Gravity [m/s^2]; it scales the tyre-load ratios.
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.lti import linear_model
+    >>> from qcar_sym.models.params import QuarterCar
+    >>> linear_model(QuarterCar.paper()).vehicle.as_dict()["ct"]
+    0.0
+    """
+    if isinstance(vehicle, QuarterCar):
+        vehicle = Vehicle.from_mapping("quarter", vehicle.as_dict())
     return LinearModel(vehicle, g)

@@ -32,11 +32,9 @@ if TYPE_CHECKING:
 __all__ = [
     "Spec",
     "UnsafeSource",
-    "characteristic_polynomial",
     "check_source",
     "compiled",
     "lambdify_array",
-    "mck",
     "output_matrices",
     "polynomial_pairs_kernel",
     "state_space",
@@ -410,37 +408,6 @@ def _tf(key: str):
     from .. import derivation as D
 
     return D.transfer_function(key)
-
-
-@cache
-def characteristic_polynomial() -> Callable:
-    """Kernel returning det Z(s) coefficients (..., 5), descending powers of s."""
-
-    def build():
-        from .. import derivation as D
-
-        return Spec(D.characteristic_polynomial().all_coeffs(), (5,))
-
-    return compiled("quarter.characteristic_polynomial", build)[0]
-
-
-@cache
-def mck() -> Callable:
-    """Kernel returning ``(M, C, K, E)``, each (..., 2, 2) (eq. 3-6)."""
-
-    def build():
-        from .. import derivation as D
-
-        return Spec([e for m in D.mck() for e in m], (16,))
-
-    f, _ = compiled("quarter.mck", build)
-
-    def kernel(*p):
-        v = f(*p)
-        b = v.shape[:-1]
-        return tuple(v[..., 4 * i : 4 * i + 4].reshape(*b, 2, 2) for i in range(4))
-
-    return kernel
 
 
 @cache
