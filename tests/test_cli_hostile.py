@@ -357,13 +357,13 @@ def test_row10_real_sigint_in_a_subprocess(tmp_path):
 
 _KI_IN_EVAL = """
 import runpy, sys
-from qcar_sym.analysis import summary
+from qcar_sym.analysis import model_summary
 
-def analyse(car):  # a Ctrl-C that arrives while code runs from a string (SymPy's sympify)
+def analyse(*args, **kwargs):  # a Ctrl-C that arrives while code runs from a string (SymPy's sympify)
     eval("__import__('os').kill(__import__('os').getpid(), __import__('signal').SIGINT)"
          " or __import__('time').sleep(60)")
 
-summary.analyse = analyse
+model_summary.analyse_model = analyse
 sys.argv = ["qcar_sym", "analyse", "--json"]
 runpy.run_module("qcar_sym", run_name="__main__", alter_sys=True)
 """

@@ -187,7 +187,7 @@ def test_numeric_transfer_functions_are_scipy_signal_ss2tf_to_the_bit():
     # the numeric route copies ss2tf's operations (so that analyse need not import scipy.signal)
     from scipy.signal import ss2tf
 
-    from qcar_sym import lti
+    from qcar_sym.analysis import lti
 
     lm = linear_model(Vehicle.default("full").replace(ms=1234.5, ctf=250.0))
     A, Bu, Bw, _ = lm.state_space
