@@ -2,8 +2,8 @@
 
 64 simulations (8 designs x 8 road seeds) of the quarter car with the fuzzy controller,
 10 s at 1 kHz on the ISO 8608 class C road (speed 20 m/s).  The reference, written here,
-is one numba function for the plant (``qcar_sym.simulation.simulate.discretise``: the exact
-ZOH/FOH step) and the FLC (the grid centroid of the paper's controller, 101 points),
+is one numba function for the plant (the quarter car typed here from its free-body equations
+in (zk, zp, zk', zp'), its exact ZOH/FOH step by ``scipy.linalg.expm``) and the FLC (the grid centroid of the paper's controller, 101 points),
 compiled before timing and run on the simulations one after another (each design's
 exact step and acceleration row computed once, inside the timing, as ours does).  Ours is
 :func:`qcar_sym.simulation.batch_simulate.simulate_batch` on the same 64 road records as one batch,
@@ -22,20 +22,39 @@ from pathlib import Path
 
 import numba as nb
 import numpy as np
+from scipy.linalg import expm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import best_times  # noqa: E402
 
-from qcar_sym import (
-    QuarterCar,  # noqa: E402
-    kernels,  # noqa: E402
-)
+from qcar_sym import QuarterCar  # noqa: E402
 from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController
 from qcar_sym.control.flc.rules import ACC_LABELS
 from qcar_sym.models.vehicle import Vehicle
 from qcar_sym.simulation.batch_simulate import simulate_batch
 from qcar_sym.simulation.model_simulate import road_signals
-from qcar_sym.simulation.simulate import discretise
+
+
+def discretise(car, fs):
+    """(Phi, Gf, G0, G1, ca) of the exact ZOH-on-fa / FOH-on-zr step of length 1/fs, and the
+    body-acceleration row of the suspension forces (ct = 0)."""
+    m1, m2, cs, k1, k2 = car.as_tuple()
+    A = np.array(
+        [
+            [0, 0, 1, 0],
+            [0, 0, 0, 1],
+            [-k1 / m1, k1 / m1, -cs / m1, cs / m1],
+            [k1 / m2, -(k1 + k2) / m2, cs / m2, -cs / m2],
+        ]
+    )
+    M = np.zeros((7, 7))
+    M[:4, :4] = A
+    M[:4, 4] = [0, 0, 1 / m1, -1 / m2]
+    M[:4, 5] = [0, 0, 0, k2 / m2]
+    M[5, 6] = 1.0
+    E = expm(M / fs)
+    return E[:4, :4], E[:4, 4], E[:4, 5], E[:4, 6], A[2].copy()
+
 
 FS, DURATION, ROAD = 1000.0, 10.0, "iso8608:C"
 rng = np.random.default_rng(12)
@@ -129,9 +148,8 @@ def reference(Phi, Gf, G0, G1, ca, daz, zr, fs, tri, lims, rule_rows, grid, mu_o
 def run_reference():
     out = np.empty((len(cars), r.shape[1]))
     for j, d in enumerate(designs):  # per design: the exact step and the acceleration row
-        Phi, Gf, G0, G1 = discretise(d, FS)
-        C, D = kernels.output_matrices("body_acc")(*d.as_tuple())
-        ca, daz = C[0].copy(), float(D[0, 1])
+        Phi, Gf, G0, G1, ca = discretise(d, FS)
+        daz = 0.0  # no tyre damping: the road enters zk'' only through the state
         for i in range(8 * j, 8 * j + 8):  # its 8 road seeds, one after another
             out[i] = reference(Phi, Gf, G0, G1, ca, daz, r[i, :, 0], FS, tri, lims, rule_rows, grid, mu_out)
     return out

@@ -40,11 +40,11 @@ from skfuzzy import control as ctrl
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import best_times  # noqa: E402
 
-from qcar_sym import QuarterCar  # noqa: E402
-from qcar_sym.control.baselines import Fuzzy
-from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController
-from qcar_sym.road.profiles import road_profile
-from qcar_sym.simulation.simulate import simulate
+from qcar_sym.control.baselines import Fuzzy  # noqa: E402
+from qcar_sym.control.flc import OUTPUT_LABELS, FuzzyController  # noqa: E402
+from qcar_sym.models.vehicle import Vehicle  # noqa: E402
+from qcar_sym.road.profiles import road_profile  # noqa: E402
+from qcar_sym.simulation.model_simulate import simulate_model  # noqa: E402
 
 #: Largest |ours - CSS| accepted [N], a little above the measured 2.51 N (grid centroid)
 #: and 1.64 N (exact centroid) on these seeded inputs; CSS's refinement of the grid
@@ -183,11 +183,12 @@ print(
 )
 
 # --- 3: closed loop, the same 1 s on both sides, interleaved
-car = QuarterCar.paper()
+car = Vehicle.default("quarter")
 _, zr, _ = road_profile("bump", 10.0, 1000.0)
+zr = zr[:, None]
 window = zr[400:1400]  # 0.4-1.4 s: at rest, the bump at 0.5-0.7 s, the response
 ours_ctrl = Fuzzy(c)
-simulate(car, zr[:100], 1000.0, ours_ctrl)
+simulate_model(car, zr[:100], 1000.0, ours_ctrl)
 
 
 class CSSController:
@@ -196,27 +197,27 @@ class CSSController:
     def __init__(self):
         self.sim = ctrl.ControlSystemSimulation(system)
 
-    def __call__(self, x, z, acc):
-        self.sim.input["acc"], self.sim.input["vel"], self.sim.input["defl"] = acc, x[2], x[2] - x[3]
+    def __call__(self, acc, vel, defl, x):
+        self.sim.input["acc"], self.sim.input["vel"], self.sim.input["defl"] = acc[0], vel[0], defl[0]
         self.sim.compute()
-        return self.sim.output["fa"]
+        return np.array([self.sim.output["fa"]])
 
 
 loops = {}
 # ours is short (tens of ms): 3 runs in each round, so 9 against CSS's 3
 *t_ours, t_sk = best_times(
-    [lambda: loops.__setitem__("ours", simulate(car, window, 1000.0, ours_ctrl))] * 3
-    + [lambda: loops.__setitem__("css", simulate(car, window, 1000.0, CSSController()))],
+    [lambda: loops.__setitem__("ours", simulate_model(car, window, 1000.0, ours_ctrl))] * 3
+    + [lambda: loops.__setitem__("css", simulate_model(car, window, 1000.0, CSSController()))],
     ROUNDS,
 )
 t_loop = min(t_ours)
-d_loop = float(np.max(np.abs(loops["ours"].fa - loops["css"].fa)))
+d_loop = float(np.max(np.abs(loops["ours"].u - loops["css"].u)))
 assert d_loop <= TOL_LOOP, d_loop
-(t_full,) = best_times([lambda: simulate(car, zr, 1000.0, ours_ctrl)], ROUNDS)
+(t_full,) = best_times([lambda: simulate_model(car, zr, 1000.0, ours_ctrl)], ROUNDS)
 print(
     f"closed loop, 1 s at 1 kHz around the bump: ours {t_loop:.3f} s, skfuzzy in the loop {t_sk:.1f} s "
     f"(best of {3 * ROUNDS} and {ROUNDS}, interleaved); max |fa_ours - fa_CSS| {d_loop:.3g} N (<= {TOL_LOOP} N, "
-    f"peak |fa| {np.max(np.abs(loops['ours'].fa)):.0f} N); "
+    f"peak |fa| {np.max(np.abs(loops['ours'].u)):.0f} N); "
     f"ours on the whole 10 s: {t_full:.3f} s"
 )
 print(f"flc_batch_vs_skfuzzy: {t_css / t_batch:.0f}x")

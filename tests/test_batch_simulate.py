@@ -1,16 +1,15 @@
 """Batched closed loop (issue 12): each simulation of a batch equals the unbatched loop
-(model_simulate and, for the quarter car, qcar_sym.simulation.simulate), the numba engine equals
-the NumPy engine, and numba / dask stay unimported where unused."""
+(model_simulate and, for the quarter car, the loop typed by hand in tests/quarter_reference.py),
+the numba engine equals the NumPy engine, and numba / dask stay unimported where unused."""
 
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+import quarter_reference as hand
 
-from qcar_sym.models.params import QuarterCar
 from qcar_sym.models.vehicle import Vehicle
-from qcar_sym.simulation import simulate as S
 from qcar_sym.simulation.batch_simulate import simulate_batch, simulate_batch_roads
 from qcar_sym.simulation.model_simulate import simulate_model_road
 
@@ -51,19 +50,22 @@ def test_each_simulation_of_a_batch_is_the_unbatched_loop(model, controller):
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
-def test_quarter_batch_is_qcar_sym_simulate_and_its_summary(controller):
+def test_quarter_batch_is_the_hand_typed_loop_and_its_summary(controller):
     from qcar_sym.analysis.metrics import summary
 
-    cars = [QuarterCar.paper(), QuarterCar.paper().replace(cs=1100.0, k1=11000.0)]
-    vehicles = [Vehicle.from_mapping("quarter", c.as_dict()) for c in cars]
+    v = Vehicle.default("quarter")
+    vehicles = [v, v.replace(cs=1100.0, k1=11000.0)]
     for road, seeds in (("bump", [0, 0]), ("iso8608:D", [5, 2])):
         b = simulate_batch_roads(vehicles, seeds, road, controller, duration=1.5)
-        for i, (car, s) in enumerate(zip(cars, seeds, strict=True)):
-            old = S.simulate_road(car, road, controller, duration=1.5, seed=s)
-            _close(b.u[i, :, 0], old.fa)
+        for i, car in enumerate(vehicles):
+            p = car.as_dict()
+            old = hand.closed_loop(p, b.r[i, :, 0], 1000.0, controller)
+            _close(b.u[i, :, 0], old["fa"])
             for k in ("body_acc", "suspension_travel", "tyre_force", "zk", "zp"):
-                _close(b.outputs[k][i], old.outputs[k])
-            got, want = b.summary(i), summary(old)
+                _close(b.outputs[k][i], old[k])
+            load = old["tyre_force"] / ((p["m1"] + p["m2"]) * hand.G)
+            got = b.summary(i)
+            want = summary(old["body_acc"], old["suspension_travel"], load, old["fa"], 1000.0)
             assert got.keys() == want.keys()
             for k, v in want.items():
                 assert got[k] == (v if isinstance(v, str) else pytest.approx(v, rel=1e-9))

@@ -276,7 +276,7 @@ def test_row09_huge_integer_in_params_file(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("target", "argv"),
     [
-        ("qcar_sym.simulation.simulate.simulate", ["simulate", "--road", "bump"]),
+        ("qcar_sym.simulation.model_simulate.simulate_model", ["simulate", "--road", "bump"]),
         ("qcar_sym.paper.reproduction.report.rows_in_paper_order", ["reproduce"]),
         ("qcar_sym.paper.optimise.sqp", ["optimise", "--method", "sqp"]),
     ],

@@ -145,8 +145,9 @@ def test_simulate_model_quarter_equals_simulate_and_full_car_on_one_track_does_n
     argv = ["simulate", "--road", "iso8608:C", "--controller", "skyhook", "--duration", "2", "--json"]
     old = run_json(argv, capsys)["metrics"]
     new = run_json([*argv, "--model", "quarter"], capsys)["metrics"]
-    assert new["body_acc_rms"] == pytest.approx(old["body_acc_rms_m_s2"], rel=1e-12)
-    assert new["suspension_travel_peak"] == pytest.approx(old["suspension_travel_peak_m"], rel=1e-12)
+    assert new == old  # one path, one object
+    assert new["body_acc_rms"] == new["body_acc_rms_m_s2"]
+    assert new["suspension_travel_peak"] == new["suspension_travel_peak_m"]
     full = run_json([*argv, "--model", "full", "--tracks", "correlated"], capsys)["metrics"]
     assert full["roll_acc_rms"] < 1e-9 * full["pitch_acc_rms"]
 

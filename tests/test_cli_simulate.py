@@ -166,11 +166,11 @@ def test_plot_into_proc_is_one_line_not_a_traceback():
 def test_plot_puts_body_acceleration_on_its_own_labelled_axis():
     import matplotlib.pyplot as plt
 
-    from qcar_sym import QuarterCar
     from qcar_sym.cli.simulate import _figure
-    from qcar_sym.simulation.simulate import simulate_road
+    from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.simulation.model_simulate import simulate_model_road
 
-    r = simulate_road(QuarterCar.paper(), "iso8608:C", "passive", duration=1.0, seed=1)
+    r = simulate_model_road(Vehicle.default("quarter"), "iso8608:C", "passive", duration=1.0, seed=1)
     fig = _figure(r)
     try:
         assert fig._suptitle is not None and "passive" in fig._suptitle.get_text()
@@ -185,3 +185,128 @@ def test_plot_puts_body_acceleration_on_its_own_labelled_axis():
         assert float(np.max(np.abs(r.outputs["wheel_acc"]))) > 3 * peak
     finally:
         plt.close(fig)
+
+
+# --- one JSON shape (issue 17 item 5): keys never depend on the other flags -------------------
+
+TOP = [
+    "model",
+    "metrics",
+    "road",
+    "controller",
+    "speed_m_s",
+    "duration_s",
+    "fs_Hz",
+    "seed",
+    "tracks",
+    "parameters",
+]
+SUMMARY = [
+    "body_acc_rms_m_s2",
+    "body_acc_peak_m_s2",
+    "suspension_travel_rms_m",
+    "suspension_travel_peak_m",
+    "tyre_load_rms_ratio",
+    "tyre_load_peak_ratio",
+    "force_rms_N",
+    "force_peak_N",
+    "body_acc_wk_rms_m_s2",
+    "comfort_class",
+]
+#: Tab. 1, a heavier car, the CMU bus (tyre damping): each by the quarter-car flags and by --param.
+CARS = [
+    ([], [], []),
+    (
+        ["--m1", "320", "--m2", "45", "--cs", "2100", "--k1", "16000", "--k2", "250000"],
+        [
+            "--param",
+            "m1=320",
+            "--param",
+            "m2=45",
+            "--param",
+            "cs=2100",
+            "--param",
+            "k1=16000",
+            "--param",
+            "k2=250000",
+        ],
+        [],
+    ),
+    (
+        ["--m1", "2500", "--m2", "320", "--cs", "350", "--k1", "80000", "--k2", "500000", "--ct", "15020"],
+        ["--param", "m1=2500", "--param", "m2=320", "--param", "cs=350", "--param", "k1=80000"]
+        + ["--param", "k2=500000", "--param", "ct=15020"],
+        ["--ct", "15020"],
+    ),
+]
+
+
+def _json(argv, capsys):
+    assert main(argv) == 0
+    return capsys.readouterr().out
+
+
+def _quarter_metric_keys():
+    from qcar_sym.models import get
+
+    m = get("quarter")
+    return SUMMARY + [f"{o}_{s}" for o in m.output_names for s in ("rms", "peak")] + ["fa_rms_N", "fa_peak_N"]
+
+
+@pytest.mark.parametrize("car", range(len(CARS)))
+def test_simulate_prints_one_object_with_or_without_model_ct_and_param(car, capsys):
+    flags, params, ct = CARS[car]
+    base = [
+        "simulate",
+        "--road",
+        "iso8608:C",
+        "--controller",
+        "fuzzy",
+        "--duration",
+        "1",
+        "--seed",
+        "2",
+        "--json",
+    ]
+    variants = [
+        [*base, *flags],
+        [*base, "--model", "quarter", *flags],
+        [*base, *params],
+        [*base, "--model", "quarter", *params],
+        [*base, *flags, "--ct", ct[-1] if ct else "0"],
+        [*base, *flags, "--param", f"m1={flags[1] if flags else '200'}"],
+    ]
+    outs = [_json(v, capsys) for v in variants]
+    assert all(o == outs[0] for o in outs[1:])  # the same object, byte for byte
+    out = json.loads(outs[0])
+    assert list(out) == TOP and list(out["metrics"]) == _quarter_metric_keys()
+    assert out["model"] == "quarter" and out["speed_m_s"] == 20.0 and out["tracks"] == "independent"
+    m = out["metrics"]
+    assert m["body_acc_rms_m_s2"] == m["body_acc_rms"] and m["force_peak_N"] == m["fa_peak_N"]
+    assert m["tyre_load_rms_ratio"] == m["tyre_load_ratio_rms"] and isinstance(m["comfort_class"], str)
+    assert out["parameters"]["ct"] == (15020.0 if ct else 0.0)
+
+
+@pytest.mark.parametrize("road", ["bump", "step", "sine", "iso8608:C"])
+def test_simulate_keys_are_the_same_for_every_road_and_controller(road, capsys):
+    want = _quarter_metric_keys()
+    for controller in ("passive", "fuzzy", "skyhook", "lqr"):
+        argv = ["simulate", "--road", road, "--controller", controller, "--duration", "1", "--json"]
+        out = json.loads(_json(argv, capsys))
+        assert list(out) == TOP and list(out["metrics"]) == want, (road, controller)
+        assert all(v is not None for v in out["metrics"].values())
+        assert out["controller"] == controller and out["road"] == road
+
+
+def test_a_model_without_the_summary_outputs_has_them_null(capsys):
+    out = json.loads(
+        _json(["simulate", "--model", "half", "--road", "bump", "--duration", "1", "--json"], capsys)
+    )
+    assert list(out) == TOP and out["model"] == "half" and out["speed_m_s"] == 10.0
+    assert list(out["metrics"])[: len(SUMMARY)] == SUMMARY
+    assert all(out["metrics"][k] is None for k in SUMMARY)
+    assert out["metrics"]["pitch_acc_rms"] > 0 and out["metrics"]["faf_rms_N"] == 0.0
+    seat = json.loads(
+        _json(["simulate", "--model", "quarter-seat", "--road", "bump", "--duration", "1", "--json"], capsys)
+    )
+    assert seat["metrics"]["body_acc_rms_m_s2"] == seat["metrics"]["body_acc_rms"]

@@ -2,7 +2,7 @@
 
 The independent route: the 2-DOF model typed by hand from the free-body equations, its
 exact zero-order-hold discretisation for the force and first-order hold for the road built
-here with ``scipy.linalg.expm`` (not :mod:`qcar_sym.simulation.simulate`), the bump typed by hand, and
+here with ``scipy.linalg.expm`` (not :mod:`qcar_sym.simulation.model_simulate`), the bump typed by hand, and
 an explicit loop calling the controller.  Passive RMS/peak also by ``scipy.signal.lsim``.
 """
 

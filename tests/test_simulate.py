@@ -1,39 +1,31 @@
-"""Closed loop: expm stepping vs solver, deterministic roads, metrics and the Wk filter."""
+"""Closed loop through the model family: lsim, deterministic roads, the controllers by their
+definitions, metrics and the Wk filter (expm vs solver: tests/test_model_simulate.py)."""
 
 import math
 
 import numpy as np
 import pytest
+import quarter_reference as ref
 from scipy import signal
 
-from qcar_sym import QuarterCar
-from qcar_sym.analysis import linear
-from qcar_sym.analysis.metrics import comfort_class, summary, wk_filter, wk_response, wk_weighted
-from qcar_sym.control.baselines import LQR, make_controller, relative_model
+from qcar_sym.analysis.lti import linear_model
+from qcar_sym.analysis.metrics import comfort_class, wk_filter, wk_response, wk_weighted
+from qcar_sym.control.baselines import LQR, Skyhook, make_controller
+from qcar_sym.models.vehicle import Vehicle
 from qcar_sym.road.profiles import bump, road_profile
-from qcar_sym.simulation.simulate import simulate, simulate_road
+from qcar_sym.simulation.model_simulate import simulate_model, simulate_model_road
 
-CAR = QuarterCar.paper()
-
-
-@pytest.mark.parametrize("name", ["passive", "fuzzy", "lqr"])
-def test_expm_matches_solver(name):
-    _, zr, _ = road_profile("bump", 0.8, 1000.0)
-    ctrl = make_controller(name, CAR)
-    a = simulate(CAR, zr, 1000.0, ctrl, method="expm")
-    b = simulate(CAR, zr, 1000.0, ctrl, method="solver")
-    scale = np.max(np.abs(a.x), axis=0)
-    assert np.max(np.abs(a.x - b.x) / scale) < 1e-7
-    np.testing.assert_allclose(a.fa, b.fa, atol=1e-6 * max(1.0, np.max(np.abs(a.fa))))
+CAR = Vehicle.default("quarter")
 
 
 def test_passive_matches_lsim():
     t, zr, _ = road_profile("sine", 2.0, 1000.0)
-    r = simulate(CAR, zr, 1000.0, make_controller("passive", CAR))
-    A, B = linear.state_space(CAR)
-    sys = signal.StateSpace(A, B[:, 1:], np.eye(4), np.zeros((4, 1)))
+    r = simulate_model(CAR, zr[:, None], 1000.0, "passive")
+    A, _, bz = ref.plant(CAR.as_dict())
+    sys = signal.StateSpace(A, bz[:, None], np.eye(4), np.zeros((4, 1)))
     _, _, x = signal.lsim(sys, zr, t, interp=True)
-    np.testing.assert_allclose(r.x, x, atol=1e-9 * np.max(np.abs(x)) + 1e-12)
+    for k, i in (("zk", 0), ("zp", 1)):
+        np.testing.assert_allclose(r.outputs[k], x[:, i], atol=1e-9 * np.max(np.abs(x[:, i])) + 1e-12)
 
 
 def test_bump_and_roads():
@@ -43,7 +35,7 @@ def test_bump_and_roads():
     with pytest.raises(ValueError, match="road 'gravel' is unknown"):
         road_profile("gravel", 1, 1000)
     with pytest.raises(ValueError, match="controller 'pid' is unknown"):
-        make_controller("pid", CAR)
+        make_controller("pid", linear_model(CAR))
     a = road_profile("iso8608:C", 2, 500, rng=np.random.default_rng(1))[1]
     b = road_profile("iso8608:C", 2, 500, rng=np.random.default_rng(1))[1]
     np.testing.assert_array_equal(a, b)
@@ -74,8 +66,7 @@ def test_wk_against_the_standard_formula():
 
 
 def test_metrics_and_comfort():
-    r = simulate_road(CAR, "bump", "passive", duration=3.0)
-    m = summary(r)
+    m = simulate_model_road(CAR, "bump", "passive", duration=3.0).summary()
     assert m["force_rms_N"] == 0.0 and m["body_acc_peak_m_s2"] > m["body_acc_rms_m_s2"] > 0
     assert comfort_class(0.2) == "not uncomfortable"
     assert comfort_class(0.9) == "fairly uncomfortable / uncomfortable"
@@ -83,11 +74,19 @@ def test_metrics_and_comfort():
         comfort_class(-1)
 
 
-def test_lqr_relative_model_is_road_free():
-    A, B = linear.state_space(CAR)
-    Ax, _, T = relative_model(CAR)
-    t = np.array([0.0, -1.0, 0.0, 0.0])
-    # xi' = T x' + t zr' must not depend on zr: T B_zr - Ax t = 0
-    np.testing.assert_allclose(T @ B[:, 1] - Ax @ t, 0, atol=1e-9)
-    K = LQR(CAR).K
-    assert np.all(np.linalg.eigvals(Ax - relative_model(CAR)[1] @ K[None, :]).real < 0)
+@pytest.mark.parametrize(
+    "params", [{}, {"m1": 320.0, "m2": 45.0, "cs": 2100.0, "k1": 16000.0, "k2": 250000.0}]
+)
+def test_quarter_lqr_is_brysons_relative_state_lqr_and_skyhook_is_critical(params):
+    v = Vehicle.from_mapping("quarter", params)
+    lm = linear_model(v)
+    p = v.as_dict()
+    # x = (zk - zr, zp - zr, zk', zp') here, xi = (zk - zp, zp - zr, zk', zp') = T x there
+    T = np.array([[1.0, -1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    np.testing.assert_allclose(LQR(lm).K[0], ref.lqr_gain(p) @ T, rtol=1e-8)
+    A, Bu, _, _ = lm.state_space
+    assert np.all(np.linalg.eigvals(A - Bu @ LQR(lm).K).real < 0)
+    assert Skyhook(lm).c_sky[0] == pytest.approx(2 * math.sqrt(p["k1"] * p["m1"]), rel=1e-12)
+    assert Skyhook(lm, c_sky=100.0).c_sky.tolist() == [100.0]
+    with pytest.raises(ValueError, match="c_sky must be >= 0"):
+        Skyhook(lm, c_sky=-1.0)

@@ -51,9 +51,11 @@ def test_quarter_rows_equal_simulate_json_row_by_row(capsys, controller):
         )
         assert code == 0
         want = json.loads(out)["metrics"]
-        assert r["metrics"].keys() == want.keys()
-        for k, v in want.items():
-            assert r["metrics"][k] == (v if isinstance(v, str) else pytest.approx(v, rel=1e-9)), k
+        # the sweep's columns are simulate's summary keys, in simulate's order (simulate adds
+        # <output>_rms/_peak of every output after them)
+        assert list(r["metrics"]) == list(want)[: len(r["metrics"])] and "comfort_class" in r["metrics"]
+        for k, v in r["metrics"].items():
+            assert v == (want[k] if isinstance(v, str) else pytest.approx(want[k], rel=1e-9)), k
 
 
 def test_half_car_rows_are_model_simulate_metrics():

@@ -27,6 +27,7 @@ from qcar_sym.models.symbols import GRAVITY
 
 __all__ = [
     "COMFORT_CLASSES",
+    "SUMMARY_KEYS",
     "G",
     "WK",
     "comfort_class",
@@ -125,22 +126,64 @@ def comfort_class(aw: float) -> str:
     return " / ".join(label for lo, hi, label in COMFORT_CLASSES if lo <= aw < hi)
 
 
-def summary(response) -> dict[str, float | str]:
-    """The metrics of a :class:`qcar_sym.simulation.simulate.Response` (keys carry their unit)."""
-    r = response
-    car = r.car
-    static = (car.m1 + car.m2) * G
-    load = r.outputs["tyre_force"] / static
-    aw = rms(wk_weighted(r.outputs["body_acc"], r.fs))
+#: The keys of :func:`summary` (``simulate --json`` metrics of the quarter car, sweep columns).
+SUMMARY_KEYS = (
+    "body_acc_rms_m_s2",
+    "body_acc_peak_m_s2",
+    "suspension_travel_rms_m",
+    "suspension_travel_peak_m",
+    "tyre_load_rms_ratio",
+    "tyre_load_peak_ratio",
+    "force_rms_N",
+    "force_peak_N",
+    "body_acc_wk_rms_m_s2",
+    "comfort_class",
+)
+
+
+def summary(body_acc, suspension_travel, tyre_load_ratio, force, fs: float) -> dict[str, float | str]:
+    """RMS and peak of a body-on-wheel response, its Wk-weighted body acceleration and comfort class.
+
+    Parameters
+    ----------
+    body_acc : array_like
+        Body acceleration zk'' [m/s^2], sampled at ``fs``.
+    suspension_travel : array_like
+        Suspension travel zk - zp [m].
+    tyre_load_ratio : array_like
+        Dynamic tyre load over the static wheel load [1].
+    force : array_like
+        Actuator force fa [N].
+    fs : float
+        Sample rate [Hz], > 200 Hz (the Wk weighting).
+
+    Returns
+    -------
+    dict
+        The :data:`SUMMARY_KEYS` (each key carries its unit); ``comfort_class`` is the ISO
+        2631-1 reaction of the Wk-weighted RMS (:func:`comfort_class`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from qcar_sym.analysis.metrics import summary
+    >>> t = np.arange(2000) / 1000.0
+    >>> acc = np.sin(2 * np.pi * 5 * t)  # 1 m/s^2 amplitude at 5 Hz
+    >>> m = summary(acc, 0.01 * acc, 0.1 * acc, 100 * acc, 1000.0)
+    >>> f"{m['body_acc_rms_m_s2']:.4f} {m['force_peak_N']:.1f}", m["comfort_class"]
+    ('0.7071 100.0', 'fairly uncomfortable')
+    """
+    acc = np.asarray(body_acc, dtype=float)
+    aw = rms(wk_weighted(acc, fs))
     return {
-        "body_acc_rms_m_s2": rms(r.outputs["body_acc"]),
-        "body_acc_peak_m_s2": peak(r.outputs["body_acc"]),
-        "suspension_travel_rms_m": rms(r.outputs["suspension_travel"]),
-        "suspension_travel_peak_m": peak(r.outputs["suspension_travel"]),
-        "tyre_load_rms_ratio": rms(load),
-        "tyre_load_peak_ratio": peak(load),
-        "force_rms_N": rms(r.fa),
-        "force_peak_N": peak(r.fa),
+        "body_acc_rms_m_s2": rms(acc),
+        "body_acc_peak_m_s2": peak(acc),
+        "suspension_travel_rms_m": rms(suspension_travel),
+        "suspension_travel_peak_m": peak(suspension_travel),
+        "tyre_load_rms_ratio": rms(tyre_load_ratio),
+        "tyre_load_peak_ratio": peak(tyre_load_ratio),
+        "force_rms_N": rms(force),
+        "force_peak_N": peak(force),
         "body_acc_wk_rms_m_s2": aw,
         "comfort_class": comfort_class(aw),
     }

@@ -4,8 +4,8 @@
 exact random-road RMS of ``--objective-output`` (default: the model's first RMS output)
 over the varied parameters; ``--model quarter`` without ``--vary`` uses the eq. 33 box and
 limits (passed in from the paper's data here, at the command line, not by the core).
-``simulate --model NAME`` runs one controller per actuator on the named road, with the
-rear contacts delayed by the wheelbase.
+``add_simulate_options`` adds ``simulate``'s model flags (the command itself,
+:mod:`qcar_sym.cli.simulate`, runs every model through one path).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import sys
 from ..errors import InputError
 from ._model_options import add_model_options, name_range, vehicle_from_args
 
-__all__ = ["add_optimise_options", "add_simulate_options", "run_optimise", "run_simulate"]
+__all__ = ["add_optimise_options", "add_simulate_options", "run_optimise"]
 
 
 def _limit(text: str) -> tuple[str, float]:
@@ -150,55 +150,3 @@ def add_simulate_options(p: argparse.ArgumentParser) -> None:
         default="independent",
         help="full car: wheel tracks",
     )
-
-
-def run_simulate(args) -> int:
-    """The generic ``simulate``: ``metrics`` are ``<output>_rms``/``_peak`` of every output and each force."""
-    import numpy as np
-
-    from qcar_sym.simulation.model_simulate import simulate_model_road
-
-    vehicle = vehicle_from_args(args)
-    resp = simulate_model_road(
-        vehicle,
-        args.road,
-        args.controller,
-        duration=args.duration,
-        fs=args.fs,
-        speed=args.speed,
-        seed=args.seed,
-        tracks=args.tracks,
-    )
-    if float(np.max(np.abs(resp.r))) <= 1e-12:
-        raise InputError(
-            f"--road {args.road}: the road is flat (zr = 0) in the simulated window; simulate longer"
-        )
-    m = resp.metrics()
-    if not all(math.isfinite(v) for v in m.values()):
-        raise InputError(
-            "the simulated response is not finite: the inputs are outside the range the model can evaluate"
-        )
-    if args.json:
-        print(
-            json.dumps(
-                {
-                    "model": vehicle.model.name,
-                    "metrics": m,
-                    "road": args.road,
-                    "controller": args.controller,
-                    "duration_s": args.duration,
-                    "fs_Hz": args.fs,
-                    "seed": args.seed,
-                    "tracks": args.tracks,
-                    "parameters": vehicle.as_dict(),
-                },
-                indent=2,
-            )
-        )
-    else:
-        print(
-            f"model {vehicle.model.name}: {args.controller} on {args.road} ({args.duration:g} s at {args.fs:g} Hz)"
-        )
-        for k, v in m.items():
-            print(f"  {k:32s} {v:.6g}")
-    return 0

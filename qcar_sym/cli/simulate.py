@@ -1,22 +1,29 @@
 """``simulate``: closed-loop time simulation on a road, metrics as JSON (``--json``).
 
-The JSON keys are a public contract (README): add, never rename.
+Every model runs through :mod:`qcar_sym.simulation.model_simulate`; ``--json`` prints one
+object per model whose keys do not depend on the other flags (``--model quarter``, ``--ct``,
+``--param`` change values, never keys): ``model``, ``metrics`` (the quarter car's summary
+keys, ``null`` for a model without them, then ``<output>_rms``/``_peak`` of every output and
+``<actuator>_rms_N``/``_peak_N``), ``road``, ``controller``, ``speed_m_s``, ``duration_s``,
+``fs_Hz``, ``seed``, ``tracks``, ``parameters``.  The JSON keys are a public contract
+(README): add, never rename.
 """
 
 from __future__ import annotations
 
 import json
+import math
+from contextlib import contextmanager
 
 from ..errors import InputError
-from ._model_commands import add_simulate_options, run_simulate
-from ._model_options import uses_model_path
+from ._model_commands import add_simulate_options
+from ._model_options import uses_model_path, vehicle_from_args
 from .common import (
     MAX_SEED,
     add_car_options,
     car_from_args,
-    check_finite,
+    check_evaluable,
     check_writable,
-    model_range,
     out_of_model_range,
     positive,
     seed_type,
@@ -34,8 +41,9 @@ MIN_FS = 200.0
 
 
 def _figure(r):
-    """The responses of one run: road and displacements, body and wheel acceleration (each on
-    its own axis: +/-3 vs +/-150 m/s^2), travel and force; labelled axes with units, a title."""
+    """The responses of one quarter-car run (a :class:`~qcar_sym.simulation.model_simulate.ModelResponse`):
+    road and displacements, body and wheel acceleration (each on its own axis: +/-3 vs
+    +/-150 m/s^2), travel and force; labelled axes with units, a title."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -43,11 +51,14 @@ def _figure(r):
 
     fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
     panels = (
-        ("displacement [m]", (("road zr", r.zr), ("body zk", r.x[:, 0]), ("wheel zp", r.x[:, 1]))),
+        (
+            "displacement [m]",
+            (("road zr", r.r[:, 0]), ("body zk", r.outputs["zk"]), ("wheel zp", r.outputs["zp"])),
+        ),
         ("body acceleration\nzk'' [m/s^2]", (("body zk''", r.outputs["body_acc"]),)),
         ("wheel acceleration\nzp'' [m/s^2]", (("wheel zp''", r.outputs["wheel_acc"]),)),
         ("suspension travel\nzk - zp [m]", (("zk - zp", r.outputs["suspension_travel"]),)),
-        ("actuator force\nfa [N]", (("fa", r.fa),)),
+        ("actuator force\nfa [N]", (("fa", r.u[:, 0]),)),
     )
     for ax, (label, series) in zip(axes, panels, strict=True):
         for name, y in series:
@@ -140,53 +151,101 @@ def _check_road_content(spec: str, zr, duration: float, fs: float, speed: float)
     )
 
 
+def _quarter_car(vehicle):
+    """The :class:`~qcar_sym.models.params.QuarterCar` of a quarter-model design (its range errors)."""
+    from qcar_sym.models.params import PARAMETERS, QuarterCar
+
+    d = vehicle.as_dict()
+    return QuarterCar.from_mapping({n: d[n] for n in PARAMETERS})
+
+
+def _range_error(vehicle, what: str) -> InputError:
+    if vehicle.model.name == "quarter":
+        return out_of_model_range(_quarter_car(vehicle), what)
+    return InputError(f"{what} not finite: the inputs are outside the range the model can evaluate")
+
+
+@contextmanager
+def _in_range(vehicle, what: str):
+    """Float overflow and linear-algebra failures of the closed loop -> :func:`_range_error`."""
+    import numpy as np
+
+    try:
+        with np.errstate(all="ignore"):
+            yield
+    except InputError:
+        raise
+    except (OverflowError, FloatingPointError, ValueError, np.linalg.LinAlgError) as exc:
+        raise _range_error(vehicle, what) from exc
+
+
+def _metrics(resp) -> dict:
+    """``simulate --json`` metrics: the summary keys (``null`` where they do not apply), then
+    ``<output>_rms``/``_peak`` of every output and each force."""
+    from qcar_sym.analysis.metrics import SUMMARY_KEYS
+    from qcar_sym.simulation.model_simulate import summary_applies
+
+    base = resp.summary() if summary_applies(resp.vehicle.model) else dict.fromkeys(SUMMARY_KEYS)
+    return {**base, **resp.metrics()}
+
+
+def _simulate(args, vehicle):
+    """The closed loop the flags ask for (the road checked for content first)."""
+    from qcar_sym.simulation.model_simulate import road_signals, simulate_model
+
+    with _in_range(vehicle, "the closed loop is"):
+        _, r, speed = road_signals(
+            vehicle, args.road, args.duration, args.fs, args.speed, args.seed, args.tracks
+        )
+        _check_road_content(args.road, r, args.duration, args.fs, speed)
+        resp = simulate_model(vehicle, r, args.fs, args.controller)
+    resp.road, resp.speed = args.road, speed
+    return resp
+
+
 def run(args) -> int:
+    """``simulate``: one closed loop through the model family, one JSON shape per model."""
     _check_args(args)  # flags first: an error costs no import and no work
-    if uses_model_path(args):
-        return run_simulate(args)
-    from qcar_sym.analysis.metrics import summary
-    from qcar_sym.control.baselines import CONTROLLERS, make_controller
-    from qcar_sym.road.profiles import road_profile
-    from qcar_sym.simulation.simulate import simulate
+    from qcar_sym.control.baselines import CONTROLLERS
 
     if args.controller not in CONTROLLERS:
         raise InputError(
             f"--controller {args.controller!r} is unknown: --controller must be one of "
             f"{', '.join(CONTROLLERS)} (any case)"
         )
-    car = car_from_args(args)
-    import numpy as np
-
-    _, zr, speed = road_profile(
-        args.road, args.duration, args.fs, args.speed, np.random.default_rng(args.seed)
-    )
-    _check_road_content(args.road, zr, args.duration, args.fs, speed)
-    with np.errstate(all="ignore"), model_range(car, "the closed loop is"):
-        ctrl = make_controller(args.controller, car)
-        r = simulate(car, zr, args.fs, ctrl)
-    if not all(np.all(np.isfinite(v)) for v in (r.x, r.fa, *r.outputs.values())):
-        raise out_of_model_range(car, "the simulated response is")
-    r.controller, r.road = args.controller, args.road
-    m = summary(r)
-    check_finite(m, "metrics", car)
-    if args.plot:
-        _plot(r, args.plot)
+    if args.params is not None and not uses_model_path(args):
+        car_from_args(args)  # the paper's car file gives all of m1 .. k2, as for analyse and report
+    vehicle = vehicle_from_args(args)
+    if vehicle.model.name == "quarter":
+        check_evaluable(_quarter_car(vehicle))
+    resp = _simulate(args, vehicle)
+    m = _metrics(resp)
+    if not all(v is None or isinstance(v, str) or math.isfinite(v) for v in m.values()):
+        raise _range_error(vehicle, "the simulated response is")
+    if args.plot and vehicle.model.name == "quarter":
+        _plot(resp, args.plot)
+    out = {
+        "model": vehicle.model.name,
+        "metrics": m,
+        "road": args.road,
+        "controller": args.controller,
+        "speed_m_s": resp.speed,
+        "duration_s": args.duration,
+        "fs_Hz": args.fs,
+        "seed": args.seed,
+        "tracks": args.tracks,
+        "parameters": vehicle.as_dict(),
+    }
     if args.json:
-        out = {
-            "metrics": m,
-            "road": args.road,
-            "controller": args.controller,
-            "speed_m_s": speed,
-            "duration_s": args.duration,
-            "fs_Hz": args.fs,
-            "seed": args.seed,
-            "parameters": car.as_dict(),
-        }
         print(json.dumps(out, indent=2))
-    else:
-        print(f"{args.controller} on {args.road} (V = {speed:g} m/s, {args.duration:g} s at {args.fs:g} Hz)")
-        for k, v in m.items():
-            print(f"  {k:28s} {v:.6g}" if isinstance(v, float) else f"  {k:28s} {v}")
+        return 0
+    print(
+        f"model {out['model']}: {args.controller} on {args.road} (V = {resp.speed:g} m/s, "
+        f"{args.duration:g} s at {args.fs:g} Hz)"
+    )
+    for k, v in m.items():
+        if v is not None:
+            print(f"  {k:32s} {v:.6g}" if isinstance(v, float) else f"  {k:32s} {v}")
     return 0
 
 

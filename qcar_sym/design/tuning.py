@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcar_sym.analysis.metrics import summary
-from qcar_sym.control.baselines import Fuzzy, Passive
+from qcar_sym.control.baselines import Fuzzy
 from qcar_sym.control.flc import FuzzyController
 from qcar_sym.errors import InputError
 from qcar_sym.models.params import QuarterCar
-from qcar_sym.road.profiles import road_profile
-from qcar_sym.simulation.simulate import simulate
+from qcar_sym.models.vehicle import Vehicle
+from qcar_sym.simulation.model_simulate import road_signals, simulate_model
 
 __all__ = ["BOUNDS", "tune"]
 
@@ -26,7 +25,7 @@ BOUNDS = (0.05, 5.0)
 
 
 def tune(
-    car: QuarterCar,
+    car: QuarterCar | Vehicle,
     rng: np.random.Generator,
     n: int = 24,
     road="iso8608:C",
@@ -34,20 +33,56 @@ def tune(
     fs=1000.0,
     road_seed=0,
 ):
-    """Return ``(best_params, table)``; ``table`` lists every candidate with its metrics."""
+    """Return ``(best_params, table)``; ``table`` lists every candidate with its metrics.
+
+    Parameters
+    ----------
+    car : QuarterCar or Vehicle
+        The design (a quarter-model :class:`~qcar_sym.models.vehicle.Vehicle`, or one with a
+        single actuator and the body acceleration, travel and tyre-load outputs).
+    rng : numpy.random.Generator
+        Draws the candidate gains.
+    n : int
+        Number of candidates (the untuned controller is candidate 0).
+    road : str
+        Tuning road (:func:`qcar_sym.road.profiles.road_profile`).
+    duration : float
+        Length of each run [s].
+    fs : float
+        Sample rate [Hz].
+    road_seed : int
+        Seed of the random road.
+
+    Returns
+    -------
+    tuple
+        ``(best_params, table)``: the FLC gains of the best feasible candidate and a list of
+        dicts (gains, :meth:`~qcar_sym.simulation.model_simulate.ModelResponse.summary`
+        metrics, ``score`` [m/s^2], +inf when infeasible).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from qcar_sym import QuarterCar
+    >>> from qcar_sym.design.tuning import tune
+    >>> best, table = tune(QuarterCar.paper(), np.random.default_rng(0), n=2, duration=1.0)
+    >>> len(table), sorted(best)
+    (2, ['input_gains', 'output_gain'])
+    """
     if not isinstance(rng, np.random.Generator):
         raise InputError("rng must be a numpy.random.Generator")
     if int(n) != n or n < 1:
         raise InputError(f"n must be an integer >= 1, got {n!r}")
-    _, zr, _ = road_profile(road, duration, fs, None, np.random.default_rng(road_seed))
-    ref = summary(simulate(car, zr, fs, Passive()))
+    vehicle = car if isinstance(car, Vehicle) else Vehicle.from_mapping("quarter", car.as_dict())
+    _, r, _ = road_signals(vehicle, road, duration, fs, None, road_seed)
+    ref = simulate_model(vehicle, r, fs, "passive").summary()
     lo, hi = np.log(BOUNDS[0]), np.log(BOUNDS[1])
     gains = np.exp(rng.uniform(lo, hi, (int(n), 4)))
     gains[0] = 1.0
     table = []
     for g in gains:
         params = {"input_gains": tuple(float(v) for v in g[:3]), "output_gain": float(g[3])}
-        m = summary(simulate(car, zr, fs, Fuzzy(FuzzyController(**params))))
+        m = simulate_model(vehicle, r, fs, Fuzzy(FuzzyController(**params))).summary()
         ok = (
             m["tyre_load_rms_ratio"] <= 1.1 * ref["tyre_load_rms_ratio"]
             and m["suspension_travel_peak_m"] <= 0.05

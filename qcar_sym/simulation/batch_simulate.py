@@ -27,7 +27,6 @@ import importlib.util
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -36,11 +35,13 @@ from qcar_sym.errors import InputError
 from qcar_sym.models.vehicle import Vehicle
 
 from .model_simulate import (
+    SUMMARY_OUTPUTS,
     ModelResponse,
     initial_state,
     loop_parts,
     road_signals,
     road_velocities,
+    summary_applies,
 )
 
 __all__ = [
@@ -98,21 +99,15 @@ class BatchResponse:
         return self.response(i).metrics()
 
     def summary(self, i: int) -> dict[str, float | str]:
-        """:func:`qcar_sym.analysis.metrics.summary` of simulation ``i`` (the keys of ``simulate --json``).
+        """:meth:`ModelResponse.summary` of simulation ``i`` (the quarter car's keys of ``simulate --json``).
 
-        Quarter car only (body mass m1, wheel mass m2, one actuator).
+        Models with one actuator and the outputs of
+        :data:`~qcar_sym.simulation.model_simulate.SUMMARY_OUTPUTS` only.
         """
-        v = self.vehicles[i]
-        if v.model.name != "quarter":
-            raise InputError(f"summary metrics are the quarter car's; model {v.model.name!r} has metrics()")
-        d = v.as_dict()
-        resp = SimpleNamespace(
-            car=SimpleNamespace(m1=d["m1"], m2=d["m2"]),
-            outputs={k: self.outputs[k][i] for k in ("body_acc", "suspension_travel", "tyre_force")},
-            fa=self.u[i, :, 0],
-            fs=self.fs,
-        )
-        return summary(resp)
+        model = self.vehicles[i].model
+        if not summary_applies(model):
+            raise InputError(f"summary metrics are the quarter car's; model {model.name!r} has metrics()")
+        return summary(*(self.outputs[k][i] for k in SUMMARY_OUTPUTS), self.u[i, :, 0], self.fs)
 
 
 def _engine(engine: str, key: str, flc) -> str:

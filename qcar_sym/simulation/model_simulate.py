@@ -1,30 +1,32 @@
-"""Closed-loop simulation of any model with one controller per actuator (Figs. 13-19, generic).
+"""Closed-loop simulation of any model with one controller per actuator (Figs. 13-19).
 
 The state is ``x = (q - Q r, q')`` of :mod:`qcar_sym.analysis.lti`, driven by the actuator forces
 u (zero-order hold over each sample, the controller runs at fs) and the road velocities
 w = r'.  The road is held first-order (linear between samples), so w is constant over
-each sample and one matrix exponential steps the plant exactly:
-``x[k+1] = Phi x[k] + Gu u[k] + Gw w[k]``.  For the quarter car this is the same sampled
-system as :mod:`qcar_sym.simulation.simulate` (tests compare them to 1e-9).
+each sample and the plant is stepped
+
+* ``method="expm"`` (default): exactly, ``x[k+1] = Phi x[k] + Gu u[k] + Gw w[k]`` from one
+  ``scipy.linalg.expm`` of the augmented matrix ``[[A, Bu, Bw], [0, 0, 0]] / fs``;
+* ``method="solver"``: by ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10, atol 1e-12 by
+  default) over each sample interval with the same held u and w.
+
+Both give the same samples to solver tolerance (tests/test_simulate.py).
 
 Rear contacts see the front profile delayed by (x_front - x)/V; the profile is
 synthesised over duration + the largest delay and its time origin is at the rearmost
 contact.  The full car's left and right tracks are independent draws of the same road
 class (``tracks="independent"``) or one profile (``"correlated"``).
 
-Controllers (``make_model_controller``), each called as ``ctrl(meas) -> u`` with per
-actuator arrays of the body-point acceleration (spring, damper and road part, as
-``acc_input="suspension"`` of :mod:`qcar_sym.simulation.simulate`), body-point velocity and
-deflection velocity:
-
-* ``passive``: u = 0;
-* ``skyhook``: u_i = -c_i v_i, c_i = 2 sqrt(k_i m_i) with m_i the body mass seen at the
-  body point (1 / (b M^-1 b^T)) and k_i the stiffness across the actuator with every other
-  coordinate free (1 / (w K^-1 w^T)); for the quarter car 2 sqrt(k1 m1); saturated;
-* ``fuzzy``: the paper's FLC at each corner on (acceleration, velocity, deflection velocity);
-* ``lqr``: full-state feedback from ``control.lqr`` with Bryson weights on the model's
-  RMS outputs (accelerations 1 m/s^2 or 1 rad/s^2, travel 0.05 m, tyre-load ratio 1) and
-  on each force (4000 N); for the quarter car the weights of :class:`qcar_sym.control.baselines.LQR`.
+Controllers: :mod:`qcar_sym.control.baselines` (passive, skyhook, LQR, fuzzy), each called as
+``ctrl(acc, vel, defl, x) -> u`` with per-actuator arrays of the body-point acceleration,
+velocity and deflection velocity (:class:`~qcar_sym.control.baselines.Sensors`).  The
+acceleration fed to the controller (``acc_input``): ``"suspension"`` (default) is the part
+from the springs, dampers and road at the sample instant, without the actuators' own direct
+term; ``"measured"`` adds that term for the forces held over the previous sample.  With
+``"measured"`` the sampled loop u -> acc -> u of the FLC (whose force magnitude rises with
+|acc|) has a gain up to about 1.25 at the Nyquist frequency and sustains a period-2
+oscillation of the force on the quarter car (notebook 09), so the default breaks that
+algebraic loop.
 """
 
 from __future__ import annotations
@@ -36,26 +38,29 @@ import numpy as np
 import scipy.linalg as sla
 
 from qcar_sym.analysis.lti import linear_model
-from qcar_sym.analysis.metrics import G, peak, rms
-from qcar_sym.control.baselines import CONTROLLERS, FORCE_LIMIT
+from qcar_sym.analysis.metrics import G, peak, rms, summary
+from qcar_sym.control.baselines import Sensors, make_controller
 from qcar_sym.errors import InputError
-from qcar_sym.kernels import model as KM
 from qcar_sym.models.vehicle import Vehicle
 
 __all__ = [
+    "ACC_INPUTS",
+    "METHODS",
     "LoopParts",
+    "SUMMARY_OUTPUTS",
     "ModelResponse",
     "initial_state",
     "loop_parts",
-    "make_model_controller",
     "road_signals",
     "road_velocities",
     "sampled_outputs",
     "simulate_model",
     "simulate_model_road",
+    "summary_applies",
 ]
 
-_SCALE = {"acceleration": 1.0, "travel": 0.05, "tyre_load": 1.0}
+METHODS = ("expm", "solver")
+ACC_INPUTS = ("suspension", "measured")
 
 
 @dataclass
@@ -71,6 +76,7 @@ class ModelResponse:
     fs: float = 1000.0
     controller: str = ""
     road: str = ""
+    speed: float | None = None  # [m/s] of a named road
 
     def metrics(self) -> dict[str, float]:
         """RMS and peak of every output (``<output>_rms``, ``<output>_peak``) and of each force."""
@@ -83,100 +89,44 @@ class ModelResponse:
             out[f"{a}_peak_N"] = peak(self.u[:, i])
         return out
 
+    def summary(self) -> dict[str, float | str]:
+        """:func:`qcar_sym.analysis.metrics.summary` of the body acceleration, suspension travel,
+        tyre-load ratio and force: the keys of ``simulate --json`` with their units, the Wk
+        weighted RMS and the comfort class (models with one actuator and those outputs, see
+        :func:`summary_applies`).
 
-class _Sensors:
-    """Per-actuator measurement rows: ``meas = S x + Sw w + Sr r`` (acc, vel, defl vel)."""
-
-    def __init__(self, lm):
-        M, C, K, F, Gk, Gc = lm.matrices
-        acts, Bp, Wd = KM.sensor_rows(lm.model)(*lm.vehicle.values)
-        if acts != lm.model.actuator_names:
-            raise InputError(f"model {lm.model.name!r} gives no body point for every actuator")
-        n = M.shape[0]
-        Minv = np.linalg.inv(M)
-        Z = np.zeros_like(Bp)
-        self.acc = np.hstack([-Bp @ Minv @ K, -Bp @ Minv @ C])
-        self.acc_w = Bp @ Minv @ Gc
-        self.vel = np.hstack([Z, Bp])
-        self.defl = np.hstack([Z, Wd])
-        self.body_point, self.deflection, self.n = Bp, Wd, n
-
-
-class _Passive:
-    name = "passive"
-
-    def __init__(self, m_u):
-        self.zero = np.zeros(m_u)
-
-    def __call__(self, acc, vel, defl, x):
-        return self.zero
+        Examples
+        --------
+        >>> from qcar_sym.models.vehicle import Vehicle
+        >>> from qcar_sym.simulation.model_simulate import simulate_model_road
+        >>> m = simulate_model_road(Vehicle.default("quarter"), "bump", duration=2.0).summary()
+        >>> f"{m['body_acc_peak_m_s2']:.3f} m/s^2", m["force_rms_N"]
+        ('7.633 m/s^2', 0.0)
+        """
+        if not summary_applies(self.vehicle.model):
+            raise InputError(
+                f"summary metrics need one actuator and outputs {', '.join(SUMMARY_OUTPUTS)}; "
+                f"model {self.vehicle.model.name!r} has metrics()"
+            )
+        o = self.outputs
+        return summary(*(o[k] for k in SUMMARY_OUTPUTS), self.u[:, 0], self.fs)
 
 
-class _Skyhook:
-    name = "skyhook"
-
-    def __init__(self, lm, sensors, limit=FORCE_LIMIT):
-        M, _, K, *_ = lm.matrices
-        m_eff = 1.0 / np.einsum("ij,jk,ik->i", sensors.body_point, np.linalg.inv(M), sensors.body_point)
-        k_eff = 1.0 / np.einsum("ij,jk,ik->i", sensors.deflection, np.linalg.inv(K), sensors.deflection)
-        self.c_sky = 2.0 * np.sqrt(k_eff * m_eff)
-        self.limit = float(limit)
-
-    def __call__(self, acc, vel, defl, x):
-        return np.clip(-self.c_sky * vel, -self.limit, self.limit)
+#: The outputs :meth:`ModelResponse.summary` reads (body acceleration, travel, tyre-load ratio).
+SUMMARY_OUTPUTS = ("body_acc", "suspension_travel", "tyre_load_ratio")
 
 
-class _Fuzzy:
-    name = "fuzzy"
+def summary_applies(model) -> bool:
+    """True when ``model`` has one actuator and the :data:`SUMMARY_OUTPUTS` (quarter, quarter-seat).
 
-    def __init__(self, m_u, flc=None):
-        from qcar_sym.control.flc import FuzzyController
-
-        self.flc = FuzzyController() if flc is None else flc
-        self.m_u = m_u
-
-    def __call__(self, acc, vel, defl, x):
-        f = self.flc
-        return np.array([f(acc[i], vel[i], defl[i]) for i in range(self.m_u)])
-
-
-class _LQR:
-    name = "lqr"
-
-    def __init__(self, lm, f0=FORCE_LIMIT, limit=FORCE_LIMIT):
-        import control
-
-        A, Bu, _, _ = lm.state_space
-        names = lm.model.rms_outputs
-        om = lm.outputs(names)
-        scale = np.array([_SCALE[lm.model.output(o).kind] for o in names])
-        Cs, Ds = om.Cx / scale[:, None], om.Du / scale[:, None]
-        Q = Cs.T @ Cs
-        N = Cs.T @ Ds
-        R = Ds.T @ Ds + np.eye(Bu.shape[1]) / f0**2
-        K, _, _ = control.lqr(A, Bu, Q, R, N)
-        self.K = np.asarray(K)
-        self.limit = float(limit)
-
-    def __call__(self, acc, vel, defl, x):
-        return np.clip(-(self.K @ x), -self.limit, self.limit)
-
-
-def make_model_controller(name: str, lm, sensors=None, **options):
-    """Controller by name (``passive``, ``fuzzy``, ``skyhook``, ``lqr``), one per actuator."""
-    key = str(name).strip().lower()
-    m_u = len(lm.model.actuators)
-    if key == "passive":
-        return _Passive(m_u)
-    if key == "fuzzy":
-        from qcar_sym.control.flc import FuzzyController
-
-        return _Fuzzy(m_u, FuzzyController(**options) if options else None)
-    if key == "skyhook":
-        return _Skyhook(lm, sensors or _Sensors(lm), **options)
-    if key == "lqr":
-        return _LQR(lm, **options)
-    raise InputError(f"controller {name!r} is unknown: controller must be one of {', '.join(CONTROLLERS)}")
+    Examples
+    --------
+    >>> from qcar_sym.models import get
+    >>> from qcar_sym.simulation.model_simulate import summary_applies
+    >>> summary_applies(get("quarter")), summary_applies(get("half"))
+    (True, False)
+    """
+    return len(model.actuators) == 1 and all(k in model.output_names for k in SUMMARY_OUTPUTS)
 
 
 def _discretise(A, Bu, Bw, fs):
@@ -189,11 +139,82 @@ def _discretise(A, Bu, Bw, fs):
     return E[:n, :n], E[:n, n : n + mu], E[:n, n + mu :]
 
 
-def simulate_model(vehicle: Vehicle, r, fs: float, controller="passive", g: float = G) -> ModelResponse:
-    """Run a controller over road samples ``r`` (n, m_r) [m] at fs [Hz].
+def _check_road(m, r) -> np.ndarray:
+    r = np.asarray(r, dtype=float)
+    if r.ndim != 2 or r.shape[1] != len(m.roads) or r.shape[0] < 2 or not np.all(np.isfinite(r)):
+        raise InputError(
+            f"r must be a finite array of shape (n >= 2, {len(m.roads)}) [m] ({', '.join(m.road_names)})"
+        )
+    return r
 
-    The car starts at rest with q = 0, as :func:`qcar_sym.simulation.simulate.simulate` does (a road
-    that does not start at zero height is a step at t = 0).
+
+def _check_options(fs, method, acc_input) -> float:
+    fs = float(fs)
+    if not (math.isfinite(fs) and fs > 0):
+        raise InputError(f"fs must be > 0 Hz and finite, got {fs!r}")
+    if method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if acc_input not in ACC_INPUTS:
+        raise InputError(f"acc_input must be one of {', '.join(ACC_INPUTS)}, got {acc_input!r}")
+    return fs
+
+
+def _solver_step(lm, fs, rtol, atol):
+    """``step(x, u, w) -> x`` over one sample by ``solve_ivp`` (DOP853) with u and w held."""
+    from scipy.integrate import solve_ivp
+
+    A, Bu, Bw, _ = lm.state_space
+    h = 1.0 / fs
+
+    def step(x, u, w):
+        drive = Bu @ u + Bw @ w
+        sol = solve_ivp(lambda t, y: A @ y + drive, (0.0, h), x, method="DOP853", rtol=rtol, atol=atol)
+        return sol.y[:, -1]
+
+    return step
+
+
+def simulate_model(
+    vehicle: Vehicle,
+    r,
+    fs: float,
+    controller="passive",
+    g: float = G,
+    *,
+    method: str = "expm",
+    acc_input: str = "suspension",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+) -> ModelResponse:
+    """Run a controller over road samples ``r`` at fs [Hz].
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The design (any model).
+    r : array_like
+        Road elevation under each contact, shape (n >= 2, m_r) [m], held first-order.
+    fs : float
+        Sample rate of the controller [Hz] (zero-order hold on its forces).
+    controller : str or callable
+        A name of :data:`qcar_sym.control.baselines.CONTROLLERS` or a controller
+        ``ctrl(acc, vel, defl, x) -> u`` [N] (e.g. :class:`~qcar_sym.control.baselines.Fuzzy`).
+    g : float
+        Gravity [m/s^2] (the tyre-load ratio outputs).
+    method : {"expm", "solver"}
+        Exact matrix-exponential step, or ``solve_ivp`` with ``rtol``, ``atol`` per sample.
+    acc_input : {"suspension", "measured"}
+        Acceleration fed to the controller (module docstring).
+    rtol, atol : float
+        Tolerances of the ``"solver"`` stepper.
+
+    Returns
+    -------
+    ModelResponse
+        Sampled states, forces [N] and every output of the model (SI units).
+
+    The car starts at rest with q = 0 (a road that does not start at zero height is a
+    step at t = 0).
 
     Examples
     --------
@@ -205,38 +226,38 @@ def simulate_model(vehicle: Vehicle, r, fs: float, controller="passive", g: floa
     >>> f"{resp.outputs['zs'][-1] * 1e3:.3f} mm, peak {resp.outputs['zs'].max() * 1e3:.2f} mm"
     '10.000 mm, peak 12.78 mm'
     """
-    fs = float(fs)
-    if not (math.isfinite(fs) and fs > 0):
-        raise InputError(f"fs must be > 0 Hz and finite, got {fs!r}")
-    m = vehicle.model
-    r = np.asarray(r, dtype=float)
-    if r.ndim != 2 or r.shape[1] != len(m.roads) or r.shape[0] < 2 or not np.all(np.isfinite(r)):
-        raise InputError(
-            f"r must be a finite array of shape (n >= 2, {len(m.roads)}) [m] ({', '.join(m.road_names)})"
-        )
-    parts = loop_parts(vehicle, fs, controller, g)
-    lm, sensors, ctrl, Phi, Gu, Gw = parts
-    A = lm.state_space[0]
+    fs = _check_options(fs, method, acc_input)
+    r = _check_road(vehicle.model, r)
+    lm, sensors, ctrl, Phi, Gu, Gw = loop_parts(vehicle, fs, controller, g)
     n = r.shape[0]
     w = road_velocities(r, fs)
-    X = np.empty((n, A.shape[0]))
+    X = np.empty((n, Phi.shape[0]))
     U = np.empty((n, Gu.shape[1]))
     x = initial_state(lm, r)
     road = w @ Gw.T
-    Sa, Saw, Sv, Sd = sensors.acc, sensors.acc_w, sensors.vel, sensors.defl
+    step = _solver_step(lm, fs, rtol, atol) if method == "solver" else None
+    m_u, n_x = Gu.shape[1], Phi.shape[0]
+    # one product per step: the free step Phi x and the measurements (acc, vel, defl) of x
+    PS = np.vstack([Phi, sensors.acc, sensors.vel, sensors.defl])
+    a, v = n_x + m_u, n_x + 2 * m_u
+    AW = w @ sensors.acc_w.T  # road part of each sample's acceleration
+    Sau = sensors.acc_u if acc_input == "measured" else None
+    u = np.zeros(m_u)
     for k in range(n):
         X[k] = x
-        acc = Sa @ x + Saw @ w[k]
-        u = np.asarray(ctrl(acc, Sv @ x, Sd @ x, x), dtype=float)
+        z = PS @ x
+        acc = z[n_x:a] + AW[k]
+        if Sau is not None:  # the force held over the previous sample
+            acc += Sau @ u
+        u = np.asarray(ctrl(acc, z[a:v], z[v:], x), dtype=float)
         U[k] = u
-        x = Phi @ x + Gu @ u + road[k]
-    outputs = sampled_outputs(lm, X, U, w, r)
+        x = z[:n_x] + Gu @ u + road[k] if step is None else step(x, u, w[k])
     return ModelResponse(
         t=np.arange(n) / fs,
         r=r,
         x=X,
         u=U,
-        outputs=outputs,
+        outputs=sampled_outputs(lm, X, U, w, r),
         vehicle=vehicle,
         fs=fs,
         controller=getattr(ctrl, "name", str(controller)),
@@ -248,7 +269,7 @@ class LoopParts:
     """What one closed loop needs: linear model, sensors, controller and the exact step."""
 
     lm: object
-    sensors: _Sensors
+    sensors: Sensors
     controller: object
     Phi: np.ndarray
     Gu: np.ndarray
@@ -259,15 +280,23 @@ class LoopParts:
 
 
 def loop_parts(vehicle: Vehicle, fs: float, controller="passive", g: float = G, **options) -> LoopParts:
-    """The pieces :func:`simulate_model` steps with (also used by :mod:`qcar_sym.simulation.batch_simulate`)."""
+    """The pieces :func:`simulate_model` steps with (also used by :mod:`qcar_sym.simulation.batch_simulate`).
+
+    ``controller``: a name (built with ``options`` by
+    :func:`qcar_sym.control.baselines.make_controller`) or a controller object.
+
+    Examples
+    --------
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> from qcar_sym.simulation.model_simulate import loop_parts
+    >>> p = loop_parts(Vehicle.default("quarter"), 1000.0, "lqr")
+    >>> p.Phi.shape, p.controller.name
+    ((4, 4), 'lqr')
+    """
     lm = linear_model(vehicle, g)
     A, Bu, Bw, _ = lm.state_space
-    sensors = _Sensors(lm)
-    ctrl = (
-        make_model_controller(controller, lm, sensors, **options)
-        if isinstance(controller, str)
-        else controller
-    )
+    sensors = Sensors(lm)
+    ctrl = make_controller(controller, lm, sensors, **options) if isinstance(controller, str) else controller
     Phi, Gu, Gw = _discretise(A, Bu, Bw, float(fs))
     return LoopParts(lm, sensors, ctrl, Phi, Gu, Gw)
 
@@ -280,8 +309,8 @@ def road_velocities(r, fs: float) -> np.ndarray:
 
 
 def initial_state(lm, r) -> np.ndarray:
-    """At rest with q = 0 (static equilibrium on a road at zero height, as qcar_sym.simulation.simulate):
-    x = (q - Q r, q') starts at (-Q r[0], 0)."""
+    """At rest with q = 0 (static equilibrium on a road at zero height): x = (q - Q r, q') starts
+    at (-Q r[0], 0)."""
     Q = lm.state_space[3]
     return np.concatenate([-Q @ np.asarray(r)[0], np.zeros(Q.shape[0])])
 
@@ -345,9 +374,45 @@ def simulate_model_road(
     speed=None,
     seed: int = 0,
     tracks: str = "independent",
+    **options,
 ) -> ModelResponse:
-    """:func:`simulate_model` on a named road (bump, step, sine, iso8608:C) under every contact."""
-    _, r, _ = road_signals(vehicle, road, duration, fs, speed, seed, tracks)
-    resp = simulate_model(vehicle, r, fs, controller)
-    resp.road = str(road)
+    """:func:`simulate_model` on a named road (bump, step, sine, iso8608:A..H) under every contact.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The design (any model).
+    road : str
+        Road name (:func:`qcar_sym.road.profiles.road_profile`).
+    controller : str or callable
+        As for :func:`simulate_model`.
+    duration : float
+        Length of the run [s].
+    fs : float
+        Sample rate [Hz].
+    speed : float, optional
+        Speed V [m/s] (default: the road's, 10 or 20 for iso8608).
+    seed : int
+        Seed of ``numpy.random.default_rng`` for the random road.
+    tracks : {"independent", "correlated"}
+        The full car's left and right tracks.
+    **options
+        ``method``, ``acc_input``, ``rtol``, ``atol`` of :func:`simulate_model`.
+
+    Returns
+    -------
+    ModelResponse
+        With ``road`` and the ``speed`` [m/s] set.
+
+    Examples
+    --------
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> from qcar_sym.simulation.model_simulate import simulate_model_road
+    >>> r = simulate_model_road(Vehicle.default("quarter"), "bump", "skyhook", duration=2.0)
+    >>> r.speed, f"{r.metrics()['fa_peak_N']:.0f} N"
+    (10.0, '701 N')
+    """
+    _, r, v = road_signals(vehicle, road, duration, fs, speed, seed, tracks)
+    resp = simulate_model(vehicle, r, fs, controller, **options)
+    resp.road, resp.speed = str(road), v
     return resp

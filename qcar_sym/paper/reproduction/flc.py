@@ -47,10 +47,10 @@ def widths() -> dict[str, float]:
 @cache
 def _passive_bump(duration: float):
     """The passive car on the bump (shared by the shapes compared)."""
-    from qcar_sym.models.params import QuarterCar
-    from qcar_sym.simulation.simulate import simulate_road
+    from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.simulation.model_simulate import simulate_model_road
 
-    return simulate_road(QuarterCar.paper(), "bump", "passive", duration=duration, fs=FS)
+    return simulate_model_road(Vehicle.default("quarter"), "bump", "passive", duration=duration, fs=FS)
 
 
 @cache
@@ -58,12 +58,12 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
     """Passive vs FLC (``input_width=width``) on the bump: RMS/peak per window, limit cycle, tyre load."""
     from qcar_sym.control.baselines import Fuzzy
     from qcar_sym.control.flc import FuzzyController
-    from qcar_sym.models.params import QuarterCar
-    from qcar_sym.simulation.simulate import simulate_road
+    from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.simulation.model_simulate import simulate_model_road
 
-    car = QuarterCar.paper()
+    car = Vehicle.default("quarter")
     p = _passive_bump(duration)
-    f = simulate_road(car, "bump", Fuzzy(FuzzyController(input_width=width)), duration=duration, fs=FS)
+    f = simulate_model_road(car, "bump", Fuzzy(FuzzyController(input_width=width)), duration=duration, fs=FS)
     out = {"width": width, "windows": {}}
     for T in WINDOWS:
         n = int(round(T * FS))
@@ -76,7 +76,7 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
             "tyre_rms_change": 100 * (rms(tb) / rms(ta) - 1),
         }
     tail = int(round(TAIL * FS))
-    out["limit_cycle_N"] = float(np.abs(f.fa[-tail:]).max())
+    out["limit_cycle_N"] = float(np.abs(f.u[-tail:, 0]).max())
     return out
 
 
