@@ -167,15 +167,18 @@ def _range_error(vehicle, what: str) -> InputError:
 
 @contextmanager
 def _in_range(vehicle, what: str):
-    """Float overflow and linear-algebra failures of the closed loop -> :func:`_range_error`."""
+    """Float overflow, linear-algebra failures and SciPy's refusal of non-finite matrices (the
+    LQR at ``--m1 1e300``) in the closed loop -> :func:`_range_error`; anything else is a bug."""
     import numpy as np
 
     try:
         with np.errstate(all="ignore"):
             yield
-    except InputError:
-        raise
-    except (OverflowError, FloatingPointError, ValueError, np.linalg.LinAlgError) as exc:
+    except (OverflowError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        raise _range_error(vehicle, what) from exc
+    except ValueError as exc:
+        if isinstance(exc, InputError) or "infs or NaNs" not in str(exc):
+            raise
         raise _range_error(vehicle, what) from exc
 
 
@@ -257,7 +260,7 @@ def register(sub) -> None:
         "simulate",
         help="closed-loop simulation on a road (passive, fuzzy, skyhook, LQR)",
         description=(
-            "Closed-loop time simulation of the quarter car on a road (bump: half-sine 0.05 m x 2 m; "
+            "Closed-loop time simulation of a model (default the quarter car) on a road (bump: half-sine 0.05 m x 2 m; "
             "step: 0.05 m; sine: 0.01 m sweep 0.5-20 Hz; iso8608:A..H random road), controller sampled "
             "at --fs with zero-order hold, plant stepped exactly (matrix exponential)."
         ),

@@ -228,20 +228,35 @@ def simulate_model(
     """
     fs = _check_options(fs, method, acc_input)
     r = _check_road(vehicle.model, r)
-    lm, sensors, ctrl, Phi, Gu, Gw = loop_parts(vehicle, fs, controller, g)
-    n = r.shape[0]
+    parts = loop_parts(vehicle, fs, controller, g)
     w = road_velocities(r, fs)
-    X = np.empty((n, Phi.shape[0]))
-    U = np.empty((n, Gu.shape[1]))
+    step = _solver_step(parts.lm, fs, rtol, atol) if method == "solver" else None
+    X, U = _loop(parts, r, w, step, acc_input == "measured")
+    return ModelResponse(
+        t=np.arange(r.shape[0]) / fs,
+        r=r,
+        x=X,
+        u=U,
+        outputs=sampled_outputs(parts.lm, X, U, w, r),
+        vehicle=vehicle,
+        fs=fs,
+        controller=getattr(parts.controller, "name", str(controller)),
+    )
+
+
+def _loop(parts, r, w, step, measured: bool):
+    """States and forces of the sampled loop; ``step(x, u, w)`` replaces the exact step when given."""
+    lm, sensors, ctrl, Phi, Gu, Gw = parts
+    n, (n_x, m_u) = r.shape[0], Gu.shape
+    X = np.empty((n, n_x))
+    U = np.empty((n, m_u))
     x = initial_state(lm, r)
     road = w @ Gw.T
-    step = _solver_step(lm, fs, rtol, atol) if method == "solver" else None
-    m_u, n_x = Gu.shape[1], Phi.shape[0]
     # one product per step: the free step Phi x and the measurements (acc, vel, defl) of x
     PS = np.vstack([Phi, sensors.acc, sensors.vel, sensors.defl])
     a, v = n_x + m_u, n_x + 2 * m_u
     AW = w @ sensors.acc_w.T  # road part of each sample's acceleration
-    Sau = sensors.acc_u if acc_input == "measured" else None
+    Sau = sensors.acc_u if measured else None
     u = np.zeros(m_u)
     for k in range(n):
         X[k] = x
@@ -252,16 +267,7 @@ def simulate_model(
         u = np.asarray(ctrl(acc, z[a:v], z[v:], x), dtype=float)
         U[k] = u
         x = z[:n_x] + Gu @ u + road[k] if step is None else step(x, u, w[k])
-    return ModelResponse(
-        t=np.arange(n) / fs,
-        r=r,
-        x=X,
-        u=U,
-        outputs=sampled_outputs(lm, X, U, w, r),
-        vehicle=vehicle,
-        fs=fs,
-        controller=getattr(ctrl, "name", str(controller)),
-    )
+    return X, U
 
 
 @dataclass(frozen=True)
