@@ -245,28 +245,38 @@ def simulate_model(
 
 
 def _loop(parts, r, w, step, measured: bool):
-    """States and forces of the sampled loop; ``step(x, u, w)`` replaces the exact step when given."""
+    """States and forces of the sampled loop; ``step(x, u, w)`` replaces the exact step when given.
+
+    The state and its measurements ``y = (x, S x + road part of acc)`` are stepped together
+    (one product per step for the exact step).
+    """
     lm, sensors, ctrl, Phi, Gu, Gw = parts
     n, (n_x, m_u) = r.shape[0], Gu.shape
+    S = np.vstack([sensors.acc, sensors.vel, sensors.defl])
+    SW = np.zeros((n + 1, 3 * m_u))  # road part of each sample's measurements (none after the last)
+    SW[:n, :m_u] = w @ sensors.acc_w.T
+    road = w @ Gw.T
+    if step is None:
+        A1, B1 = np.vstack([Phi, S @ Phi]), np.vstack([Gu, S @ Gu])
+        R1 = np.hstack([road, road @ S.T + SW[1:]])
     X = np.empty((n, n_x))
     U = np.empty((n, m_u))
     x = initial_state(lm, r)
-    road = w @ Gw.T
-    # one product per step: the free step Phi x and the measurements (acc, vel, defl) of x
-    PS = np.vstack([Phi, sensors.acc, sensors.vel, sensors.defl])
-    a, v = n_x + m_u, n_x + 2 * m_u
-    AW = w @ sensors.acc_w.T  # road part of each sample's acceleration
+    y = np.concatenate([x, S @ x + SW[0]])
+    a, b = n_x + m_u, n_x + 2 * m_u
     Sau = sensors.acc_u if measured else None
     u = np.zeros(m_u)
     for k in range(n):
+        x = y[:n_x]
         X[k] = x
-        z = PS @ x
-        acc = z[n_x:a] + AW[k]
-        if Sau is not None:  # the force held over the previous sample
-            acc += Sau @ u
-        u = np.asarray(ctrl(acc, z[a:v], z[v:], x), dtype=float)
+        acc = y[n_x:a] if Sau is None else y[n_x:a] + Sau @ u  # + the force held over the last sample
+        u = np.asarray(ctrl(acc, y[a:b], y[b:], x), dtype=float)
         U[k] = u
-        x = z[:n_x] + Gu @ u + road[k] if step is None else step(x, u, w[k])
+        if step is None:
+            y = A1 @ x + B1 @ u + R1[k]
+        else:
+            xn = step(x, u, w[k])
+            y = np.concatenate([xn, S @ xn + SW[k + 1]])
     return X, U
 
 
