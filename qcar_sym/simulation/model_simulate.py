@@ -117,7 +117,7 @@ SUMMARY_OUTPUTS = ("body_acc", "suspension_travel", "tyre_load_ratio")
 
 
 def summary_applies(model) -> bool:
-    """True when ``model`` has one actuator and the :data:`SUMMARY_OUTPUTS` (quarter, quarter-seat).
+    """True when ``model`` has one actuator and the :data:`SUMMARY_OUTPUTS` (the quarter car and the models built on it).
 
     Examples
     --------
