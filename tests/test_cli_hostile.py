@@ -669,3 +669,32 @@ def test_issue21_S3_the_road_api_refuses_subnormal_intensities():
         psd.gq_from_coefficient(1e-320)
     with pytest.raises(InputError, match=r"gq_n0 = 5e-324 is out of range"):
         psd.velocity_intensity(5e-324, 20.0)
+
+
+# ------------------------------------------------ issue 21 T3: LQR designs beyond floating point
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", "--road", "bump", "--controller", "lqr", "--k2", "1e20", "--json"],
+        [
+            "sweep",
+            "--vary",
+            "k2=1e100:1e101",
+            "--designs",
+            "2",
+            "--road",
+            "bump",
+            "--controller",
+            "lqr",
+            "--workers",
+            "1",
+        ],
+    ],  # fmt: skip
+    ids=["simulate-k2-1e20", "sweep-k2-1e100"],
+)
+def test_issue21_T3_an_lqr_design_beyond_floating_point_is_one_line(argv, capsys):
+    code, _, err = error_of(argv, capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    assert "--controller lqr" in err and "k2 = " in err and "decades from its default" in err

@@ -121,8 +121,16 @@ class LQR:
         scale = np.array([_SCALE[lm.model.output(o).kind] for o in names])
         Cs, Ds = om.Cx / scale[:, None], om.Du / scale[:, None]
         R = Ds.T @ Ds + np.eye(Bu.shape[1]) / f0**2
-        K, _, _ = control.lqr(A, Bu, Cs.T @ Cs, R, Cs.T @ Ds)
-        self.K = np.asarray(K)
+        try:
+            K, _, _ = control.lqr(A, Bu, Cs.T @ Cs, R, Cs.T @ Ds)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:  # the Riccati solver's refusals
+            if "infs or NaNs" in str(exc):
+                raise  # the weights themselves overflow: the caller's range check names the field
+            raise InputError(_lqr_refusal(lm, exc)) from None
+        K = np.asarray(K)
+        if not np.all(np.isfinite(K)):
+            raise InputError(_lqr_refusal(lm, ValueError("the gain is not finite")))
+        self.K = K
         self.limit = float(limit)
 
     def __call__(self, acc, vel, defl, x):
@@ -146,6 +154,26 @@ class Fuzzy:
         return np.array(
             [f(a, v, d) for a, v, d in zip(acc.tolist(), vel.tolist(), defl.tolist(), strict=True)]
         )
+
+
+def _lqr_refusal(lm, exc) -> str:
+    """One line: the LQR design failed in floating point; names the parameter furthest (in
+    decades) from its default, the likely cause."""
+    values = lm.vehicle.as_dict()
+    far = [
+        (abs(math.log10(v / p.default)), p)
+        for p in lm.model.parameters
+        if p.default > 0 and (v := values[p.name]) > 0
+    ]
+    hint = ""
+    if far:
+        decades, p = max(far, key=lambda t: t[0])
+        hint = (
+            f"; {p.name} = {values[p.name]:g} {p.unit} is {decades:.0f} decades from its default "
+            f"{p.default:g} {p.unit}: keep the parameters within a few decades of the defaults"
+        )
+    why = " ".join(str(exc).split())[:120]
+    return f"--controller lqr: the Riccati equation of this car cannot be solved in floating point ({why}){hint}"
 
 
 def make_controller(name: str, lm, sensors: Sensors | None = None, **options):

@@ -126,18 +126,9 @@ def metric_names(model) -> tuple[str, ...]:
     """The metric columns of a model's sweep (see the module docstring)."""
     m = get_model(model)
     if m.name == "quarter":
-        return (
-            "body_acc_rms_m_s2",
-            "body_acc_peak_m_s2",
-            "suspension_travel_rms_m",
-            "suspension_travel_peak_m",
-            "tyre_load_rms_ratio",
-            "tyre_load_peak_ratio",
-            "force_rms_N",
-            "force_peak_N",
-            "body_acc_wk_rms_m_s2",
-            "comfort_class",
-        )
+        from qcar_sym.analysis.metrics import SUMMARY_KEYS
+
+        return SUMMARY_KEYS
     names = [f"{o}_{s}" for o in m.output_names for s in ("rms", "peak")]
     names += [f"{a}_{s}_N" for a in m.actuator_names for s in ("rms", "peak")]
     return tuple(names)
