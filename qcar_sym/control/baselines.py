@@ -173,7 +173,9 @@ def _lqr_refusal(lm, exc) -> str:
             f"{p.default:g} {p.unit}: keep the parameters within a few decades of the defaults"
         )
     why = " ".join(str(exc).split())[:120]
-    return f"--controller lqr: the Riccati equation of this car cannot be solved in floating point ({why}){hint}"
+    return (
+        f"--controller lqr: the Riccati equation of this car cannot be solved in floating point ({why}){hint}"
+    )
 
 
 def make_controller(name: str, lm, sensors: Sensors | None = None, **options):
