@@ -8,6 +8,7 @@ an explicit loop calling the controller.  Passive RMS/peak also by ``scipy.signa
 
 import numpy as np
 import pytest
+import quarter_reference as hand
 from scipy.linalg import expm
 from scipy.signal import lsim
 
@@ -19,21 +20,6 @@ from qcar_sym.paper.reproduction import flc as R
 FS = 1000.0
 
 
-def model(car):
-    m1, m2, cs, k1, k2 = car.as_tuple()
-    A = np.array(
-        [
-            [0, 0, 1, 0],
-            [0, 0, 0, 1],
-            [-k1 / m1, k1 / m1, -cs / m1, cs / m1],
-            [k1 / m2, -(k1 + k2) / m2, cs / m2, -cs / m2],
-        ]
-    )
-    bf = np.array([0, 0, 1 / m1, -1 / m2])
-    bz = np.array([0, 0, 0, k2 / m2])
-    return A, bf, bz
-
-
 def bump(duration):
     """Half-sine 0.05 m high, 2 m long, at 10 m/s from t = 0.5 s."""
     t = np.arange(int(round(duration * FS))) / FS
@@ -43,7 +29,7 @@ def bump(duration):
 
 def closed_loop(car, flc, duration=10.0):
     """Body acceleration and force: own exact discretisation (ZOH force, FOH road) and loop."""
-    A, bf, bz = model(car)
+    A, bf, bz = hand.plant(car.as_dict())
     h = 1 / FS
     # augmented exponential: d/dt [x, f, z0, s] with f, z0, s constant over a step, z = z0 + s t
     n = 4
@@ -110,7 +96,7 @@ def test_fig19_numbers_by_an_independent_loop(which):
 
 def test_passive_reference_by_lsim():
     car = QuarterCar.paper()
-    A, bf, bz = model(car)
+    A, bf, bz = hand.plant(car.as_dict())
     t, zr = bump(10.0)
     _, y, _ = lsim((A, bz[:, None], A[2:3], np.zeros((1, 1))), zr, t, interp=True)
     acc_p, _ = closed_loop(car, None)

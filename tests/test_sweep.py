@@ -299,7 +299,11 @@ def test_d2_a_write_error_leaves_no_half_row_and_the_old_out(tmp_path, monkeypat
 def test_d1_cli_exit_2_and_out_untouched(capsys, tmp_path, monkeypatch):
     out_csv = tmp_path / "s.csv"
     out_csv.write_text("earlier results\n")
-    monkeypatch.setattr(SW, "_connect", lambda address, timeout: (_ for _ in ()).throw(SW.InputError("no")))
+
+    def unreachable(address, timeout):
+        raise SW.InputError(f"--scheduler {address!r}: cannot connect")
+
+    monkeypatch.setattr(SW, "_connect", unreachable)
     code, _, err = _run(capsys, "sweep", "--vary", "cs=1000:2000", "--designs", "2", "--controller", "passive",
                         "--scheduler", "tcp://127.0.0.1:9", "--out", str(out_csv), *SHORT)  # fmt: skip
     assert code == 2 and err.count("\n") == 1
@@ -335,8 +339,6 @@ def test_s5_cli_flat_road_is_exit_2(capsys):
 
 
 def test_s5_a_non_finite_metric_is_refused(monkeypatch):
-    real = SW.Vehicle.as_dict
-
     class Broken:
         def __init__(self, b):
             self.b = b
@@ -353,7 +355,6 @@ def test_s5_a_non_finite_metric_is_refused(monkeypatch):
     monkeypatch.setattr(BS, "simulate_batch_roads", lambda *a, **k: Broken(real_batch(*a, **k)))
     with pytest.raises(SW.InputError, match="body_acc_rms_m_s2 = nan is not finite"):
         sweep("quarter", {"cs": (1000.0, 2000.0)}, 2, "grid", road="iso8608:C", duration=1.0, workers=1)
-    assert real is SW.Vehicle.as_dict
 
 
 def _server(reply: bytes | None):
