@@ -12,7 +12,7 @@ from qcar_sym import QuarterCar
 from qcar_sym.analysis import controllability, frequency, sensitivity, stability
 from qcar_sym.analysis.lti import linear_model
 from qcar_sym.derivation import analysis as X
-from qcar_sym.models.symbols import sym
+from qcar_sym.models.symbols import parameter_symbols, sym
 from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
@@ -91,9 +91,9 @@ def test_modes_agree_with_a_direct_eigensolve(car):
         cos = abs(vi @ u[:, i]) / np.linalg.norm(vi) / np.linalg.norm(u[:, i])
         assert cos == pytest.approx(1.0, abs=1e-9)
         assert u[np.argmax(np.abs(u[:, i])), i] > 0  # sign convention
-    from qcar_sym.kernels.analysis import natural_frequencies_squared
-
-    np.testing.assert_allclose(np.sqrt(natural_frequencies_squared()(*car.as_tuple())), w, rtol=1e-9)
+    at = dict(zip(parameter_symbols(), car.as_tuple(), strict=True))
+    closed = [float(e.subs(at)) for e in X.natural_frequencies_squared()]  # the closed form
+    np.testing.assert_allclose(np.sqrt(closed), w, rtol=1e-9)
 
 
 def test_generalised_eigenvectors_satisfy_the_quadratic_eigenproblem():

@@ -1,8 +1,10 @@
 """Parametric sensitivity of natural frequencies and damping ratios (sec. 1, 13).
 
 Normalised sensitivities ``S = d ln y / d ln theta`` (dimensionless: a 1 % change of
-theta changes y by about S %).  Undamped frequencies from the closed form of
-``eig(K, M)``; damped |p| and zeta from the implicit derivative of the poles.
+theta changes y by about S %) of the paper's quarter car, as the one generic path of
+:func:`qcar_sym.analysis.model_sensitivity.log_sensitivities` gives them for every
+model, in the columns (m1, m2, cs, k1, k2); :func:`sweep` varies one parameter of any
+model.
 """
 
 from __future__ import annotations
@@ -10,12 +12,22 @@ from __future__ import annotations
 import numpy as np
 
 from qcar_sym.errors import InputError
-from qcar_sym.kernels import analysis as KA
 from qcar_sym.models.params import QuarterCar
+from qcar_sym.models.symbols import PARAMETERS
 
 from .lti import linear_model
+from .model_sensitivity import log_sensitivities
 
 __all__ = ["damped_log_sensitivity", "sweep", "undamped_log_sensitivity"]
+
+
+def _columns(car: QuarterCar, field: str) -> np.ndarray:
+    """(2, 5) columns (m1, m2, cs, k1, k2) of one generic sensitivity; a zero parameter gives 0."""
+    s = log_sensitivities(linear_model(car).vehicle)
+    out = np.zeros((2, len(PARAMETERS)))
+    for j, name in enumerate(s.parameters):
+        out[:, PARAMETERS.index(name)] = getattr(s, field)[:, j]
+    return out
 
 
 def undamped_log_sensitivity(car: QuarterCar) -> np.ndarray:
@@ -24,28 +36,30 @@ def undamped_log_sensitivity(car: QuarterCar) -> np.ndarray:
     Parameters
     ----------
     car : QuarterCar
+        The design.
+
+    Examples
+    --------
+    >>> [f"{x:+.4f}" for x in undamped_log_sensitivity(QuarterCar.paper())[0]]
+    ['-0.4998', '-0.0002', '+0.0000', '+0.4782', '+0.0218']
     """
-    return KA.natural_frequency_log_sensitivity()(*car.as_tuple())
+    return _columns(car, "natural_frequencies")
 
 
 def damped_log_sensitivity(car: QuarterCar) -> dict[str, np.ndarray]:
-    """(2, 5) arrays of d ln|p| / d ln theta and d ln zeta / d ln theta per mode.
+    """(2, 5) arrays of d ln|p| / d ln theta (``wn``) and d ln zeta / d ln theta (``zeta``) per mode.
 
     Parameters
     ----------
     car : QuarterCar
+        The design.
+
+    Examples
+    --------
+    >>> [f"{x:+.4f}" for x in damped_log_sensitivity(QuarterCar.paper())["zeta"][0]]
+    ['-0.5310', '-0.0000', '+1.0620', '-0.5722', '+0.0412']
     """
-    theta = np.array(car.as_tuple())
-    wn, zeta = np.empty((2, 5)), np.empty((2, 5))
-    for i, row in enumerate(linear_model(car).damping):
-        p = row.pole
-        dp = KA.pole_sensitivity()(p, *car.as_tuple())  # dp/d theta, 5 entries
-        mod = abs(p)
-        dmod = (np.conj(p) * dp).real / mod
-        dzeta = -(dp.real * mod - p.real * dmod) / mod**2
-        wn[i] = theta * dmod / mod
-        zeta[i] = theta * dzeta / row.zeta
-    return {"wn": wn, "zeta": zeta}
+    return {"wn": _columns(car, "pole_moduli"), "zeta": _columns(car, "damping_ratios")}
 
 
 def sweep(design, name: str, span: float = 0.3, n: int = 13) -> dict[str, np.ndarray]:

@@ -1,11 +1,11 @@
 """Numeric kernels: the only tier that lambdifies (NumPy, ``cse=True``); the code generator.
 
 The model family's kernels are :mod:`qcar_sym.kernels.model` (matrices, outputs, transfer
-functions), :mod:`qcar_sym.kernels.rms` (the quarter car's closed-form RMS) and
-:mod:`qcar_sym.kernels.analysis`.  Every kernel takes a model's parameters in its table
-order (SI units) as scalars or arrays that broadcast together, and returns float arrays
-of shape ``batch_shape + result_shape``.  One call on arrays
-of 10^6 designs gives the same numbers as 10^6 scalar calls.
+functions) and :mod:`qcar_sym.kernels.rms` (the quarter car's closed-form RMS).  Every
+kernel takes a model's parameters in its table order (SI units) as scalars or arrays
+that broadcast together, and returns float arrays of shape ``batch_shape +
+result_shape``.  One call on arrays of 10^6 designs gives the same numbers as 10^6
+scalar calls.
 
 Kernels are built by :func:`compiled`: the generated source comes from the on-disk
 cache (:mod:`qcar_sym.diskcache`) when the deriving source is unchanged, and is
