@@ -1,4 +1,5 @@
-"""Parameter sets of the quarter car (Tab. 1), validated on construction."""
+"""Parameter sets of the quarter car (Tab. 1), validated on construction against the
+parameter table of the model ``quarter`` (``models/library/quarter.toml``, one source)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 
 from qcar_sym.errors import SMALLEST, InputError, too_small_text
 
-from .symbols import PARAMETERS, info
+from .symbols import PARAMETERS
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -24,14 +25,15 @@ __all__ = [
 #: Largest parameter file read [bytes] (a JSON object of five numbers is far smaller).
 MAX_FILE_BYTES = 1_000_000
 
-#: Allowed range of each parameter: (lower bound, lower bound inclusive?).
-_RANGES = {
-    "m1": (0.0, False),
-    "m2": (0.0, False),
-    "cs": (0.0, True),
-    "k1": (0.0, False),
-    "k2": (0.0, False),
-}
+
+def _row(name: str):
+    """The row of parameter ``name`` in the table of the model ``quarter`` (the one source of
+    its range); ``KeyError`` for a name that is not a Tab. 1 parameter."""
+    if name not in PARAMETERS:
+        raise KeyError(name)
+    from . import get
+
+    return get("quarter").parameter(name)
 
 
 def range_text(name: str) -> str:
@@ -42,8 +44,7 @@ def range_text(name: str) -> str:
     name : str
         Parameter name (m1, m2, cs, k1, k2).
     """
-    lo, inclusive = _RANGES[name]
-    return f"{'>=' if inclusive else '>'} {lo:g} {info(name).unit}, finite"
+    return _row(name).range_text()
 
 
 _range_text = range_text
@@ -83,13 +84,14 @@ def _check_scalar(name: str, value) -> float:
         x = float(value)
     except (TypeError, ValueError):
         raise InputError(f"{name} must be a number ({_range_text(name)}), got {value!r}") from None
-    lo, inclusive = _RANGES[name]
+    row = _row(name)
+    lo, inclusive = row.minimum, row.zero_allowed
     ok = math.isfinite(x) and (x >= lo if inclusive else x > lo)
     if not ok:
         why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
         raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
     if x != 0 and abs(x) < SMALLEST:
-        raise InputError(too_small_text(name, x, info(name).unit, inclusive))
+        raise InputError(too_small_text(name, x, row.unit, inclusive))
     return x
 
 
