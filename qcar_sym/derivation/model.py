@@ -77,14 +77,7 @@ def _name(model) -> str:
 @cache
 def _symbols(name: str) -> Symbols:
     m = get_model(name)
-    p = {x.name: sp.Symbol(x.name, positive=True) for x in m.parameters}
-    q = {c: sp.Symbol(c, real=True) for c in m.coordinate_names}
-    v = {c: sp.Symbol(f"{c}_d", real=True) for c in m.coordinate_names}
-    a = {c: sp.Symbol(f"{c}_dd", real=True) for c in m.coordinate_names}
-    r = {c: sp.Symbol(c, real=True) for c in m.road_names}
-    rd = {c: sp.Symbol(f"{c}_d", real=True) for c in m.road_names}
-    u = {c: sp.Symbol(c, real=True) for c in m.actuator_names}
-    return Symbols(p=p, q=q, v=v, a=a, r=r, rd=rd, u=u, g=sp.Symbol("g", positive=True))
+    return Symbols.of(m.parameters, m.coordinate_names, m.road_names, m.actuator_names)
 
 
 def symbols(model) -> Symbols:

@@ -38,26 +38,12 @@ def _rewrite(text: str) -> str:
     return _DOT.sub(lambda m: f"{m.group(2)}__{m.group(1)}", text)
 
 
-def symbols_of(params, coords, roads, acts) -> Symbols:
-    """The symbols of a model, as :func:`qcar_sym.derivation.model.symbols` makes them."""
-    return Symbols(
-        p={x.name: sp.Symbol(x.name, positive=True) for x in params},
-        q={c: sp.Symbol(c, real=True) for c in coords},
-        v={c: sp.Symbol(f"{c}_d", real=True) for c in coords},
-        a={c: sp.Symbol(f"{c}_dd", real=True) for c in coords},
-        r={c: sp.Symbol(c, real=True) for c in roads},
-        rd={c: sp.Symbol(f"{c}_d", real=True) for c in roads},
-        u={c: sp.Symbol(c, real=True) for c in acts},
-        g=sp.Symbol("g", positive=True),
-    )
-
-
 class Namespace:
     """Symbols and dimensions of a model's names, grouped as in :data:`_GROUPS`."""
 
     def __init__(self, params, coords, roads, acts, S: Symbols | None = None):
         self.params = params
-        self.S = S or symbols_of(params, [c.name for c in coords], roads, [a.name for a in acts])
+        self.S = S or Symbols.of(params, [c.name for c in coords], roads, [a.name for a in acts])
         qd = {c.name: dim(*unit_dimension(c.unit)) for c in coords}
         ud = {a.name: dim(*unit_dimension(a.unit)) for a in acts}
         S = self.S

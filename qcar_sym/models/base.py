@@ -144,6 +144,43 @@ class Symbols:
     u: dict[str, Any]
     g: Any
 
+    @classmethod
+    def of(cls, params, coords, roads, acts) -> Symbols:
+        """The one recipe of a model's symbols (SymPy imported here, on first use).
+
+        Parameters positive; ``zk_d`` is zk', ``zk_dd`` zk''; coordinates, roads and
+        actuator forces real.
+
+        Parameters
+        ----------
+        params : sequence of Parameter
+            The parameter table.
+        coords : sequence of str
+            Coordinate names.
+        roads : sequence of str
+            Road input names.
+        acts : sequence of str
+            Actuator names.
+
+        Examples
+        --------
+        >>> Symbols.of([], ["z"], ["zr"], []).v
+        {'z': z_d}
+        """
+        import sympy as sp
+
+        real = {c: sp.Symbol(c, real=True) for c in (*coords, *roads, *acts)}
+        return cls(
+            p={x.name: sp.Symbol(x.name, positive=True) for x in params},
+            q={c: real[c] for c in coords},
+            v={c: sp.Symbol(f"{c}_d", real=True) for c in coords},
+            a={c: sp.Symbol(f"{c}_dd", real=True) for c in coords},
+            r={c: real[c] for c in roads},
+            rd={c: sp.Symbol(f"{c}_d", real=True) for c in roads},
+            u={c: real[c] for c in acts},
+            g=sp.Symbol("g", positive=True),
+        )
+
 
 @dataclass(frozen=True)
 class Definition:
