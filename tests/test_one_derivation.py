@@ -131,3 +131,13 @@ def test_unknown_names_keep_their_messages():
         D.transfer_function("zk")
     with pytest.raises(KeyError, match="unknown input 'ct'; choose one of fa, zr"):
         D.transfer_function("zk/ct")
+
+
+def test_hurwitz_determinants_are_the_hand_built_hurwitz_minors():
+    from qcar_sym.derivation import analysis as X
+
+    M, C, K, _ = HAND["mck"]
+    a4, a3, a2, a1, a0 = sp.Poly(sp.expand((M * s**2 + C * s + K).det()), s).all_coeffs()
+    H = sp.Matrix([[a3, a1, 0, 0], [a4, a2, a0, 0], [0, a3, a1, 0], [0, a4, a2, a0]])
+    for k, h in enumerate(X.hurwitz_determinants(), start=1):
+        _same(h, sp.factor(H[:k, :k].det()))

@@ -4,7 +4,7 @@ One derivation: every result here is a view of the generic Lagrange derivation
 (:mod:`qcar_sym.derivation.model`) of the model ``quarter`` at tyre damping ct = 0 (the
 paper's car), written in the paper's notation: ``zk(t)``, ``zp(t)``, ``zr(t)``,
 ``fa(t)`` as functions of time instead of the model's symbols, the inputs stacked as
-``u = (fa, zr)``.  Nothing is derived at import.
+``u = (fa, zr)``.  Nothing is derived at import; results are kept on disk as before.
 
 Conventions (SI): ``zk`` body and ``zp`` wheel displacement (m, up positive, from
 static equilibrium), ``zr`` road elevation (m), ``fa`` actuator force (N) acting
@@ -29,6 +29,7 @@ import sympy as sp
 from qcar_sym.models.quarter_names import COORDINATES, INPUTS, OUTPUTS, STATES, TRANSFER_FUNCTIONS
 from qcar_sym.models.symbols import s, signal, t
 
+from ..diskcache import persistent
 from . import model as DM
 
 __all__ = [
@@ -86,7 +87,7 @@ def energies() -> tuple[sp.Expr, sp.Expr, sp.Expr, tuple[sp.Expr, sp.Expr]]:
     return _view(d.T), _view(d.V), _view(d.D), tuple(_view(q) for q in Q)
 
 
-@cache
+@persistent
 def equations_of_motion() -> tuple[sp.Expr, sp.Expr]:
     """Lagrange's equations with Rayleigh dissipation, as residuals ``= 0``.
 
@@ -95,7 +96,7 @@ def equations_of_motion() -> tuple[sp.Expr, sp.Expr]:
     return tuple(_view(e) for e in DM.equations_of_motion(_MODEL))
 
 
-@cache
+@persistent
 def mck() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     """Mass, damping, stiffness and input matrices (eq. 2-6).
 
@@ -105,7 +106,7 @@ def mck() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     return _view(X.M), _view(X.C), _view(X.K), _view(sp.Matrix.hstack(X.F, X.Gk))
 
 
-@cache
+@persistent
 def state_space() -> tuple[sp.Matrix, sp.Matrix]:
     """``x' = A x + B u`` with x = (zk, zp, zk', zp'), u = (fa, zr) (eq. 20-22)."""
     M, C, K, E = mck()
@@ -127,7 +128,7 @@ def _check_output(name: str) -> None:
         raise KeyError(f"unknown output {name!r}; choose one of {', '.join(OUTPUTS)}")
 
 
-@cache
+@persistent
 def state_space_outputs(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     """Output row ``y = C x + D u`` for one output name (accelerations eliminated).
 
@@ -145,20 +146,20 @@ def state_space_outputs(name: str) -> tuple[sp.Matrix, sp.Matrix]:
     return C.applyfunc(sp.expand), Dm.applyfunc(sp.expand)
 
 
-@cache
+@persistent
 def laplace_matrix() -> tuple[sp.Matrix, sp.Matrix]:
     """``Z(s) q(s) = E u(s)`` with ``Z = M s^2 + C s + K`` (the corrected eq. 24)."""
     Z, _ = DM.laplace_matrix(_MODEL)
     return _view(Z), mck()[3]
 
 
-@cache
+@persistent
 def characteristic_polynomial() -> sp.Poly:
     """``det Z(s)`` as a polynomial in s (the denominator of eq. 25)."""
     return _poly(DM.characteristic_polynomial(_MODEL))
 
 
-@cache
+@persistent
 def transfer_function(key: str) -> tuple[sp.Poly, sp.Poly]:
     """Transfer function ``"output/input"`` as (numerator, denominator) polynomials.
 

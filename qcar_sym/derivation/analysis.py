@@ -15,6 +15,7 @@ from qcar_sym.models.symbols import PARAMETERS, s, sym
 
 from ..diskcache import persistent
 from . import INPUTS, characteristic_polynomial, mck, state_space, state_space_outputs
+from . import model as DM
 
 __all__ = [
     "ctrb",
@@ -47,13 +48,13 @@ def natural_frequencies_squared() -> tuple[sp.Expr, sp.Expr]:
 
 @persistent
 def hurwitz_determinants() -> tuple[sp.Expr, ...]:
-    """Leading principal minors of the Hurwitz matrix of det Z(s) (a4 s^4 + ... + a0).
+    """Leading principal minors of the Hurwitz matrix of det Z(s) (a4 s^4 + ... + a0), factored.
 
-    Stability <=> all coefficients and all returned minors are positive.
+    The model family's :func:`qcar_sym.derivation.model.hurwitz_minors` of the quarter
+    model at ct = 0.  Stability <=> all coefficients and all returned minors are positive.
     """
-    a4, a3, a2, a1, a0 = characteristic_polynomial().all_coeffs()
-    H = sp.Matrix([[a3, a1, 0, 0], [a4, a2, a0, 0], [0, a3, a1, 0], [0, a4, a2, a0]])
-    return tuple(sp.factor(H[:k, :k].det()) for k in range(1, 5))
+    ct = DM.symbols("quarter").p["ct"]
+    return tuple(sp.factor(h.subs(ct, 0)) for h in DM.hurwitz_minors("quarter"))
 
 
 @persistent
