@@ -1,8 +1,9 @@
-"""Regenerate the README's errata list from the reproduction table (never hand-written).
+"""Regenerate the errata list of the reference (``docs/reference.md``, linked from the README)
+from the reproduction table (never hand-written).
 
-Usage: ``python scripts/update_readme.py``.  Replaces the block between
-``<!-- errata:start -->`` and ``<!-- errata:end -->``; ``tests/test_repo.py`` checks
-that the block equals what this script would write.
+Usage: ``python scripts/update_readme.py`` (the name it had when the list was in the README).
+Replaces the block between ``<!-- errata:start -->`` and ``<!-- errata:end -->``;
+``tests/test_repo.py`` checks that the block equals what this script would write.
 """
 
 from pathlib import Path
@@ -19,12 +20,12 @@ def errata_block() -> str:
 
 
 def main() -> None:
-    readme = Path(__file__).resolve().parent.parent / "README.md"
-    text = readme.read_text()
+    reference = Path(__file__).resolve().parent.parent / "docs" / "reference.md"
+    text = reference.read_text()
     head, _, rest = text.partition(START)
     _, _, tail = rest.partition(END)
-    write_text_atomic(readme, head + errata_block() + tail)
-    print("README errata block regenerated")
+    write_text_atomic(reference, head + errata_block() + tail)
+    print("docs/reference.md errata block regenerated")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 import os
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 
@@ -72,3 +73,51 @@ def error_of(argv, capsys):
         code = exc.code
     cap = capsys.readouterr()
     return code, cap.out, cap.err
+
+
+#: The notebook the shared book executes in a fresh kernel (the others show stored outputs).
+BOOK_EXECUTED = "02-modes-and-poles.ipynb"
+
+
+@pytest.fixture(scope="session")
+def book(tmp_path_factory):
+    """The HTML book, built once per test run by ``book --stored --execute BOOK_EXECUTED``.
+
+    ``tests/test_book.py`` and ``tests/test_book_offline.py`` share it.  Under pytest-xdist
+    each worker is a session of its own, so the first worker to ask builds the book in the
+    run's common temporary folder under a file lock and the others wait and read it: the
+    suite builds the book once whichever workers the two files land on.
+    """
+    import fcntl
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from qcar_sym.course.toc import COURSE
+
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base  # this run's, shared
+    out, done = root / "book", root / "book.done"
+    argv = [
+        "book",
+        "--out",
+        str(out),
+        "--notebooks",
+        str(Path(__file__).resolve().parent.parent / "notebooks"),
+    ]
+    with open(root / "book.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        if not done.exists():
+            res = subprocess.run(
+                [sys.executable, "-m", "qcar_sym", *argv, "--stored", "--execute", BOOK_EXECUTED],
+                capture_output=True,
+                text=True,
+                timeout=900,
+                env={**os.environ, "PYTHONHASHSEED": "0"},
+            )
+            assert res.returncode == 0, res.stderr[-2000:]
+            done.write_text(res.stdout)
+    stdout = done.read_text().splitlines()
+    for name, _ in COURSE:  # what the command says it did, notebook by notebook
+        assert (f"executed {name}" if name == BOOK_EXECUTED else f"stored outputs of {name}") in stdout
+    return out

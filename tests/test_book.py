@@ -1,9 +1,10 @@
 """The HTML book: built by the command, opened in headless Chromium, figures present.
 
-The book is built once, from the notebooks' stored outputs (strict nbval executes every
-notebook and compares those outputs in the same test run), with one notebook executed
-in a fresh kernel (``--execute``), so both paths of ``book`` and the browser check run
-without executing the course a second time.
+The book (the session fixture ``book`` of ``conftest.py``, shared with
+``test_book_offline.py``) is built once per test run, from the notebooks' stored outputs
+(strict nbval executes every notebook and compares those outputs in the same test run),
+with one notebook executed in a fresh kernel (``--execute``), so both paths of ``book``
+and the browser check run without executing the course a second time.
 """
 
 import base64
@@ -17,41 +18,14 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from conftest import error_of
+from conftest import BOOK_EXECUTED, error_of
 
 from qcar_sym.course.book import NotebookFailed, build
 from qcar_sym.course.toc import COURSE
 
-EXECUTED = "02-modes-and-poles.ipynb"  # small, with a figure
+EXECUTED = BOOK_EXECUTED  # small, with a figure
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-
-
-@pytest.fixture(scope="module")
-def book(tmp_path_factory):
-    out = tmp_path_factory.mktemp("book")
-    argv = [
-        "book",
-        "--out",
-        str(out),
-        "--notebooks",
-        str(ROOT / "notebooks"),
-        "--stored",
-        "--execute",
-        EXECUTED,
-    ]
-    code = subprocess.run(
-        [sys.executable, "-m", "qcar_sym", *argv],
-        capture_output=True,
-        text=True,
-        timeout=900,
-        env={**os.environ, "PYTHONHASHSEED": "0"},
-    )
-    assert code.returncode == 0, code.stderr[-2000:]
-    for name, _ in COURSE:  # what the command says it did, notebook by notebook
-        done = f"executed {name}" if name == EXECUTED else f"stored outputs of {name}"
-        assert done in code.stdout.splitlines(), (name, code.stdout)
-    return out
 
 
 def dom(path: Path, tmp_path: Path) -> str:

@@ -11,7 +11,7 @@ import re
 import subprocess
 
 import nbformat
-from test_book import CHROMIUM, ROOT, book, dom  # noqa: F401 (the module-scoped book fixture)
+from test_book import CHROMIUM, ROOT, dom
 
 from qcar_sym.course.book import _page
 
@@ -21,9 +21,14 @@ PROBE = """<script>window.addEventListener("load", () => {
   const above = fracs.filter((f) => f.children.length === 2 &&
     f.children[0].getBoundingClientRect().bottom <= f.children[1].getBoundingClientRect().top + 1);
   const pres = [...document.querySelectorAll("pre")].map((p) => getComputedStyle(p).wordBreak);
+  const links = [...document.querySelectorAll("a.anchor-link")];
+  const found = links.filter((a) => document.getElementById(decodeURIComponent(a.getAttribute("href").slice(1))));
+  const heads = [...document.querySelectorAll("h1 math, h2 math, h3 math")];
   document.body.setAttribute("data-probe", JSON.stringify({
     math: maths.length, sized: maths.filter((m) => m.getBoundingClientRect().width > 0).length,
-    fracs: fracs.length, above: above.length, breakAll: pres.filter((w) => w === "break-all").length}));
+    fracs: fracs.length, above: above.length, breakAll: pres.filter((w) => w === "break-all").length,
+    links: links.length, found: found.length,
+    headingMath: heads.filter((m) => m.getBoundingClientRect().width > 0).length}));
 });</script>"""
 OFFLINE = [
     "--host-resolver-rules=MAP * ~NOTFOUND",
@@ -31,6 +36,11 @@ OFFLINE = [
     "--enable-logging=stderr",
     "--v=0",
 ]
+
+
+#: A heading with inline mathematics; its anchor id must be TeX-free and depend on it alone.
+HEADING = r"## 2. The body, $m_1 \ddot z_k$, on $k_1$"
+HEADING_ID = "2.-The-body,-m_1-ddot-z_k,-on-k_1"
 
 
 def _probe(page: str, tmp_path) -> tuple[dict, str]:
@@ -66,6 +76,7 @@ def _equations_notebook():
     from qcar_sym.derivation.model import equations_of_motion
 
     nb = nbformat.v4.new_notebook()
+    nb.cells.append(nbformat.v4.new_markdown_cell(HEADING))
     nb.cells.append(
         nbformat.v4.new_markdown_cell(
             r"Body: $$m_1 \ddot z_k = -k_1 (z_k - z_p) - c_s (\dot z_k - \dot z_p)$$ with "
@@ -88,14 +99,19 @@ def _equations_notebook():
 def test_mathml_renders_offline_without_console_errors(tmp_path):
     page = _page("eq.ipynb", _equations_notebook())
     assert "<math" in page and "tex-fallback" not in page
+    ids = re.findall(r'<h2 id="([^"]*)"', page)
+    assert ids == [HEADING_ID], ids  # TeX-free, made from the heading alone
+    alone = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(HEADING)])
+    assert f'href="#{HEADING_ID}"' in page and f'<h2 id="{HEADING_ID}"' in _page("h.ipynb", alone)
     probe, console = _probe(page, tmp_path)
-    assert probe["math"] == 5 and probe["sized"] == probe["math"]  # 3 in prose, 2 equations of motion
+    assert probe["math"] == 7 and probe["sized"] == probe["math"]  # 2 in the heading, 3 in prose, 2 EOM
+    assert probe["headingMath"] == 2 and probe["links"] == probe["found"] == 1
     assert probe["fracs"] >= 1 and probe["above"] == probe["fracs"]
     assert probe["breakAll"] == 0
     assert console == ""
 
 
-def test_book_pages_need_no_network(book, tmp_path):  # noqa: F811
+def test_book_pages_need_no_network(book, tmp_path):
     pages = sorted(book.glob("*.html"))
     assert len(pages) >= 14
     for path in pages:
@@ -112,16 +128,20 @@ def test_book_pages_need_no_network(book, tmp_path):  # noqa: F811
         assert probe["breakAll"] == 0 and console == "", (path.name, console)
 
 
-def test_glossary_and_references_are_a_page_of_the_book(book):  # noqa: F811
+def test_glossary_and_references_are_a_page_of_the_book(book):
     index, page = (book / "index.html").read_text(), (book / "00-overview.html").read_text()
     assert 'href="00-overview.html#Glossary"' in index and 'href="00-overview.html#References"' in index
     assert 'id="Glossary"' in page and 'id="References"' in page and "Karnopp" in page
 
 
-def test_reference_page_holds_the_readme_reference(book):  # noqa: F811
+def test_reference_page_is_docs_reference(book):
     page = (book / "reference.html").read_text()
-    readme = (ROOT / "README.md").read_text()
-    for heading in ("Command line", "Vehicle models", "Checking a formula of your own"):
-        assert f"## {heading}" in readme and f">{heading}</h2>" in page
+    reference = (ROOT / "docs" / "reference.md").read_text()
+    headings = re.findall(r"^## (.+)$", reference, re.M)
+    assert len(headings) >= 8
+    for heading in headings:  # every section of docs/reference.md, as the book renders it
+        shown = heading.replace("`", "").replace("&", "&amp;")
+        assert re.search(rf"<h2>{re.escape(shown)}</h2>", re.sub(r"</?code>", "", page)), heading
     assert "python -m qcar_sym check" in page and 'href="reference.html"' in (book / "index.html").read_text()
+    assert "errata:start" in page and "<table>" in page  # the generated errata, the tables as tables
     assert not re.search(r"<script[^>]*\bsrc=\"https?://", page)

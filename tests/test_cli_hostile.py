@@ -476,8 +476,9 @@ def test_row14_ga_defaults_and_the_reproduction_settings_are_stated(capsys):
     flat = " ".join(out.split())
     assert "defaults to population 40 x 60 generations" in flat
     assert "30 x 40" in flat
-    readme = " ".join((Path(__file__).resolve().parent.parent / "README.md").read_text().split())
-    assert "population 40 x 60 generations" in readme and "30 x 40" in readme
+    reference = (Path(__file__).resolve().parent.parent / "docs" / "reference.md").read_text()
+    reference = " ".join(reference.split())  # the reference page of the README and the book
+    assert "population 40 x 60 generations" in reference and "30 x 40" in reference
 
 
 # --- row 15: unit-suffixed names in optimise JSON ------------------------------------------

@@ -79,13 +79,18 @@ def test_course_table_names_exactly_the_notebooks():
         assert f"`{name}`" in readme, f"README does not list {name}"
 
 
-def test_readme_errata_block_is_generated_from_the_reproduction_table():
+def test_reference_errata_block_is_generated_from_the_reproduction_table():
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("update_readme", ROOT / "scripts" / "update_readme.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    assert mod.errata_block() in (ROOT / "README.md").read_text(), "run python scripts/update_readme.py"
+    reference = (ROOT / "docs" / "reference.md").read_text()
+    assert mod.errata_block() in reference, "run python scripts/update_readme.py"
+    assert (
+        reference.count("<!-- errata:start -->") == 1
+        and "errata:start" not in (ROOT / "README.md").read_text()
+    )
 
 
 def _rng_violations(source: str, where: str) -> list[str]:

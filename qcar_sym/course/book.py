@@ -24,15 +24,6 @@ from .offline import offline_page
 
 __all__ = ["NotebookFailed", "build", "evidence_link", "reference_page", "section_anchors"]
 
-#: The README sections that make the book's reference page (command line, JSON, models, check).
-REFERENCE_SECTIONS = (
-    "Command line",
-    "Sweeps: many designs x road seeds, locally or on a dask cluster",
-    "Vehicle models",
-    "Checking a formula of your own",
-    "Derivation cache",
-)
-
 #: ``02-modes-and-poles.ipynb sec. 5``, ``notebooks/07-....ipynb section 1-2``: the forms
 #: the reproduction table's evidence column uses.
 _EVIDENCE = re.compile(
@@ -132,33 +123,28 @@ def _read_stored(path: str | Path):
     return nb
 
 
-def reference_page(readme: str) -> str:
-    """The book's reference page: the README's :data:`REFERENCE_SECTIONS` as offline HTML.
+def reference_page(markdown: str) -> str:
+    """The book's reference page: ``docs/reference.md`` (commands, JSON, models, check) as offline HTML.
 
     Parameters
     ----------
-    readme : str
-        The README's markdown.
+    markdown : str
+        The reference's markdown.
 
     Examples
     --------
-    >>> page = reference_page("# t\\n## Command line\\n`qcar_sym report`\\n## Other\\nx\\n")
-    >>> "<code>qcar_sym report</code>" in page, "Other" in page
-    (True, False)
+    >>> page = reference_page("# Reference\\n## Command line\\n`qcar_sym report`\\n")
+    >>> "<code>qcar_sym report</code>" in page, "<h2>Command line</h2>" in page
+    (True, True)
     """
     import mistune
 
-    parts = re.split(r"^(## .*)$", readme, flags=re.M)
-    chosen = [
-        h + b for h, b in zip(parts[1::2], parts[2::2], strict=True) if h[3:].strip() in REFERENCE_SECTIONS
-    ]
     nav = _NAV.format(style=_NAV_STYLE, links="")
     return offline_page(
         f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>qcar_sym: reference</title>
 <style>{_STYLE}</style></head><body>{nav}
-<h1>Reference: commands, JSON, models, check</h1>
-{mistune.html("".join(chosen))}
+{mistune.html(markdown)}
 </body></html>
 """
     )
@@ -266,9 +252,9 @@ def build(
         if run:
             executed.append(name)
         log(f"executed {name}" if run else f"stored outputs of {name}")
-    readme = notebooks.parent / "README.md"
-    if readme.exists():
-        write_text_atomic(out / "reference.html", reference_page(readme.read_text()))
+    reference = notebooks.parent / "docs" / "reference.md"
+    if reference.exists():
+        write_text_atomic(out / "reference.html", reference_page(reference.read_text()))
     rows = rows_in_paper_order()
     write(rows, out)
     return write_text_atomic(out / "index.html", _index(pages, rows, anchors, executed))

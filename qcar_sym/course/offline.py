@@ -6,12 +6,19 @@ names an ``http(s)://`` source and converts each ``$...$``, ``$$...$$``, ``\\(..
 ``\\[...\\]`` outside code to MathML with ``latex2mathml`` (Chromium and Firefox lay
 MathML out natively).  TeX that latex2mathml cannot read stays visible as
 ``<code class="tex-fallback">``, so a test can find it.
+
+A heading with inline mathematics renders it as MathML too; its anchor id (and every
+``href="#..."`` to it), which nbconvert makes from the heading's source text, TeX
+included, is made TeX-free first: each ``$...$`` becomes the words of its TeX joined by
+``-`` (``## 2. Body $m_1 \\ddot z_k$`` -> ``2.-Body-m_1-ddot-z_k``), so the id depends on
+the heading alone.
 """
 
 from __future__ import annotations
 
 import html
 import re
+from urllib.parse import unquote
 
 __all__ = ["offline_page"]
 
@@ -21,6 +28,9 @@ _MATH = re.compile(
     r"\$\$(?P<d1>.+?)\$\$|\\\[(?P<d2>.+?)\\\]|\\\((?P<i1>.+?)\\\)|(?<![\\$\w])\$(?P<i2>[^$\s](?:[^$]*?[^$\s])?)\$(?!\w)",
     re.S,
 )
+#: An anchor id, or a link to one, that holds TeX (nbconvert copies the heading's source).
+_ANCHOR = re.compile(r'\b(id="|href="#)([^"]*\$[^"]*)"')
+_ANCHOR_TEX = re.compile(r"\$\$(.+?)\$\$|\$(.+?)\$")
 _NETWORK = (
     re.compile(r"<script\b[^>]*\bsrc=\"https?://[^\"]*\"[^>]*>.*?</script>", re.S | re.I),
     re.compile(r"<script type=\"text/x-mathjax-config\">.*?</script>", re.S | re.I),
@@ -47,6 +57,16 @@ def _mathml(match: re.Match) -> str:
         return f'<code class="tex-fallback">{html.escape(tex)}</code>'
 
 
+def _tex_free(match: re.Match) -> str:
+    """``id="..."`` or ``href="#..."`` with each TeX span replaced by the words of its TeX."""
+
+    def words(m: re.Match) -> str:
+        tex = unquote(html.unescape(m.group(1) or m.group(2)))
+        return "-".join(re.findall(r"[A-Za-z0-9_]+", tex))
+
+    return match.group(1) + _ANCHOR_TEX.sub(words, match.group(2)) + '"'
+
+
 def offline_page(page: str) -> str:
     """``page`` with MathML for its TeX, without network scripts or stylesheets.
 
@@ -66,9 +86,13 @@ def offline_page(page: str) -> str:
     ...                    '<script src="https://cdn.example/mathjax.js"></script>')
     >>> out.count("<math"), "https://" in out, "<code>$x$</code>" in out
     (1, False, True)
+    >>> out = offline_page('<h2 id="2.-Body-$m_1-%5Cddot-z_k$">2. Body $m_1 \\ddot z_k$</h2>')
+    >>> out.split('"')[1], out.count("<math")
+    ('2.-Body-m_1-ddot-z_k', 1)
     """
     for pattern in _NETWORK:
         page = pattern.sub("", page)
+    page = _ANCHOR.sub(_tex_free, page)
     parts = _VERBATIM.split(page)
     out = []
     i = 0
