@@ -121,3 +121,33 @@ def book(tmp_path_factory):
     for name, _ in COURSE:  # what the command says it did, notebook by notebook
         assert (f"executed {name}" if name == BOOK_EXECUTED else f"stored outputs of {name}") in stdout
     return out
+
+
+@pytest.fixture(scope="session")
+def notebook_model_files(tmp_path_factory):
+    """A folder with the model file notebook 13 writes (``engine-mount.toml``), the file its
+    exercises are graded on: written by the notebook's own ``model_file()`` with its
+    ``PARAMETERS`` and ``ENERGIES``, read from the notebook's code cell that defines them."""
+    import ast
+    from pathlib import Path
+
+    import nbformat
+
+    from qcar_sym.course.exercises import ENGINE_FILE
+
+    (path,) = (Path(__file__).resolve().parent.parent / "notebooks").glob("13-*.ipynb")
+    (cell,) = [c for c in nbformat.read(path, as_version=4).cells if "def model_file(" in c.source]
+    tree = ast.parse("\n".join(ln for ln in cell.source.splitlines() if not ln.startswith("%")))
+    wanted = {"PARAMETERS", "ENERGIES", "model_file"}
+    keep = [
+        n
+        for n in tree.body
+        if (isinstance(n, ast.FunctionDef) and n.name in wanted)
+        or (isinstance(n, ast.Assign) and {getattr(t, "id", "") for t in n.targets} & wanted)
+    ]
+    assert len(keep) == 3, "notebook 13 defines PARAMETERS, ENERGIES and model_file in one cell"
+    namespace = {}
+    exec(compile(ast.Module(keep, type_ignores=[]), str(path), "exec"), namespace)  # the notebook's data
+    folder = tmp_path_factory.mktemp("notebook-models")
+    (folder / ENGINE_FILE).write_text(namespace["model_file"]())
+    return folder

@@ -12,11 +12,13 @@ from qcar_sym.course import grade
 from qcar_sym.course.exercises import EXERCISES, for_notebook, get
 from qcar_sym.errors import InputError, UnknownName
 
-NOTEBOOKS = (1, 2, 3, 4, 5, 6, 7, 8, 9, 11)
+NOTEBOOKS = (1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 13)
 
 
 @pytest.mark.parametrize("ex", EXERCISES, ids=lambda e: e.id)
-def test_solution_passes_and_wrong_answer_fails(ex):
+def test_solution_passes_and_wrong_answer_fails(ex, request, monkeypatch):
+    if ex.model_file:  # graded on the model file its notebook writes (conftest writes it the same way)
+        monkeypatch.chdir(request.getfixturevalue("notebook_model_files"))
     assert grade(ex.id, ex.answer()).verdict == "right"
     assert grade(ex.id, ex.answer("wrong")).verdict != "right"
 
@@ -45,6 +47,14 @@ def test_numeric_unit_slip_is_a_constant_factor():
     assert grade("nb02-ex2", hz * 2 * math.pi).verdict == "off by a constant factor"
     assert grade("nb01-ex3", get("nb01-ex3").value() / 1e3).verdict == "off by a constant factor"
     assert grade("nb02-ex2", hz * 1.5).verdict == "wrong"
+
+
+def test_a_missing_model_file_is_one_line(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InputError, match=r"nb13-ex1 is graded on the model file engine-mount\.toml"):
+        grade("nb13-ex1", "m1*zk_dd")
+    with pytest.raises(InputError, match=r"nb13-ex2 is graded on the model file engine-mount\.toml"):
+        grade("nb13-ex2", 1.0)
 
 
 def test_bad_input_is_one_line():

@@ -15,7 +15,7 @@ import pytest
 from qcar_sym.course.exercises import for_notebook
 
 ROOT = Path(__file__).resolve().parent.parent
-CONVENTIONS = ("00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11", "12")
+CONVENTIONS = ("00", "01", "02", "03", "04", "05", "06", "07", "08", "09", "10", "11", "12", "13")
 
 
 def _nb(prefix: str):

@@ -36,10 +36,11 @@ class Exercise:
     solution: str | Callable[[], float]
     wrong: str | Callable[[], float]
     quantity: str = ""  # formula: the check key
-    model: str = "quarter"
+    model: str = "quarter"  # or the name in ``model_file``
     unit: str = ""
     tolerance: float = 0.0
     compute: Callable[[], float] | None = None
+    model_file: str = ""  # formula and values on this model file (in the working folder)
 
     def value(self) -> float:
         """The package's answer (numeric exercises) [``unit``]."""
@@ -312,6 +313,54 @@ def _pitch_hand() -> float:
     p = _p("half")
     k = {e: p[f"ks{e}"] * p[f"kt{e}"] / (p[f"ks{e}"] + p[f"kt{e}"]) for e in "fr"}
     return math.sqrt((k["f"] * p["a"] ** 2 + k["r"] * p["b"] ** 2) / p["Iy"]) / TWO_PI
+
+
+#: The model file notebook 13 writes into its working folder (its exercises are graded on it).
+ENGINE_FILE = "engine-mount.toml"
+
+
+def _engine(**changes):
+    """The notebook 13 model of :data:`ENGINE_FILE` (a quarter car with an engine on a mount)."""
+    from pathlib import Path
+
+    from ..models import load
+    from ..models.vehicle import Vehicle
+
+    v = Vehicle.default(load(Path(ENGINE_FILE)))
+    return v.replace(**changes) if changes else v
+
+
+def _engine_body_hz() -> float:
+    from ..analysis.lti import linear_model
+
+    return float(linear_model(_engine()).natural_frequencies[0]) / TWO_PI
+
+
+def _engine_body_hand(engine: bool = True) -> float:
+    """Body bounce by hand: the engine rides with the body, suspension and tyre in series."""
+    p = _engine().as_dict()
+    if not engine:  # the wrong idea: the body alone on its spring
+        return math.sqrt(p["k1"] / p["m1"]) / TWO_PI
+    k = p["k1"] * p["k2"] / (p["k1"] + p["k2"])
+    return math.sqrt(k / (p["m1"] + p["me"])) / TWO_PI
+
+
+def _km_for_20hz() -> float:
+    from scipy.optimize import brentq
+
+    from ..analysis.lti import linear_model
+
+    def top(km: float) -> float:
+        return float(linear_model(_engine(km=km)).natural_frequencies[-1]) / TWO_PI - 20.0
+
+    return brentq(top, 1e4, 1e8, xtol=1e-6)
+
+
+def _km_hand(free_body: bool = True) -> float:
+    """At 20 Hz the engine and the body swing against each other (k1 barely holds the body)."""
+    p = _engine().as_dict()
+    mass = p["me"] * p["m1"] / (p["me"] + p["m1"]) if free_body else p["me"]
+    return (TWO_PI * 20.0) ** 2 * mass
 
 
 def _ex(nb: int, n: int, task: str, question: str, solution, wrong, **kw) -> Exercise:
@@ -635,6 +684,43 @@ EXERCISES: tuple[Exercise, ...] = (
         compute=_pitch_hz,
         unit="Hz",
         tolerance=0.05,
+    ),
+    _ex(
+        13,
+        1,
+        "derive",
+        f"The body's {_EOM}, of the model file {ENGINE_FILE} (the body also feels the engine mount).",
+        "m1*zk_dd + cm*(zk_d - ze_d) + km*(zk - ze) + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
+        "m1*zk_dd + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
+        quantity="eom.zk",
+        model="engine-mount",
+        model_file=ENGINE_FILE,
+    ),
+    _ex(
+        13,
+        2,
+        "predict",
+        "The body-bounce natural frequency [Hz] of the engine-mount car, without the eigenproblem.",
+        _engine_body_hand,
+        lambda: _engine_body_hand(engine=False),
+        compute=_engine_body_hz,
+        unit="Hz",
+        tolerance=0.01,
+        model="engine-mount",
+        model_file=ENGINE_FILE,
+    ),
+    _ex(
+        13,
+        3,
+        "design",
+        "The mount stiffness km [N/m] that puts the engine mode (the highest frequency) at 20 Hz.",
+        _km_hand,
+        lambda: _km_hand(free_body=False),
+        compute=_km_for_20hz,
+        unit="N/m",
+        tolerance=0.02,
+        model="engine-mount",
+        model_file=ENGINE_FILE,
     ),
 )
 

@@ -1,7 +1,8 @@
 """Grade a student's answer to an exercise of the course (:mod:`qcar_sym.course.exercises`).
 
 A formula answer goes through :func:`qcar_sym.check.engine.check` against the model's
-derivation (whitelist parser, nothing evaluated): the verdict is ``"right"``,
+derivation (a registered model, or the model file an exercise names, e.g. the one notebook 13
+writes; whitelist parser, nothing evaluated): the verdict is ``"right"``,
 ``"wrong dimension"``, ``"off by a constant factor"`` (with the factor) or ``"wrong"``.
 A numeric answer is compared with the value the package computes, within the
 exercise's stated relative tolerance: ``"right"``, ``"off by a constant factor"`` when
@@ -11,6 +12,7 @@ the ratio is a power of ten or 2 pi (a unit slip: mm for m, Hz for rad/s) or ``"
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 from ..errors import InputError
@@ -41,10 +43,23 @@ class Grade:
         return f"{self.exercise}: {self.verdict} -- {self.message}"
 
 
-def _formula(ex, answer: str) -> Grade:
-    from ..check.engine import check, get_model
+def _source(ex):
+    """The check engine's model of an exercise: a registered model, or the exercise's model file."""
+    from ..check.engine import from_registry, get_model
 
-    r = check(ex.quantity, str(answer), get_model(ex.model))
+    if not ex.model_file:
+        return get_model(ex.model)
+    from pathlib import Path
+
+    from ..models import load
+
+    return from_registry(load(Path(ex.model_file)).name)
+
+
+def _formula(ex, answer: str) -> Grade:
+    from ..check.engine import check
+
+    r = check(ex.quantity, str(answer), _source(ex))
     if r["equal"]:
         return Grade(ex.id, "right", f"equal to the derivation of {ex.quantity} ({r['proof']} proof)")
     if not r["dimensionally_consistent"]:
@@ -105,4 +120,8 @@ def grade(exercise_id: str, answer) -> Grade:
     from .exercises import get
 
     ex = get(exercise_id)
+    if ex.model_file and not os.path.isfile(ex.model_file):
+        raise InputError(
+            f"{ex.id} is graded on the model file {ex.model_file}: write it first (its notebook does)"
+        )
     return _formula(ex, answer) if ex.kind == "formula" else _numeric(ex, answer)
