@@ -22,6 +22,8 @@ from ..errors import UnknownName
 __all__ = ["EXERCISES", "Exercise", "get", "for_notebook"]
 
 TWO_PI = 2 * math.pi
+#: The model file notebook 13 writes into its working folder (its exercises are graded on it).
+ENGINE_FILE = "engine-mount.toml"
 DEN = "(m1*m2*s**4 + (m1 + m2)*cs*s**3 + (k2*m1 + (m1 + m2)*k1)*s**2 + k2*cs*s + k2*k1)"
 
 
@@ -62,9 +64,13 @@ class Exercise:
 
 
 def _vehicle(model: str = "quarter", **changes):
+    """The default design of a model by name, or of a model file (``*.toml``, e.g. :data:`ENGINE_FILE`)."""
+    from pathlib import Path
+
+    from ..models import load
     from ..models.vehicle import Vehicle
 
-    v = Vehicle.default(model)
+    v = Vehicle.default(load(Path(model)) if model.endswith(".toml") else model)
     return v.replace(**changes) if changes else v
 
 
@@ -315,30 +321,9 @@ def _pitch_hand() -> float:
     return math.sqrt((k["f"] * p["a"] ** 2 + k["r"] * p["b"] ** 2) / p["Iy"]) / TWO_PI
 
 
-#: The model file notebook 13 writes into its working folder (its exercises are graded on it).
-ENGINE_FILE = "engine-mount.toml"
-
-
-def _engine(**changes):
-    """The notebook 13 model of :data:`ENGINE_FILE` (a quarter car with an engine on a mount)."""
-    from pathlib import Path
-
-    from ..models import load
-    from ..models.vehicle import Vehicle
-
-    v = Vehicle.default(load(Path(ENGINE_FILE)))
-    return v.replace(**changes) if changes else v
-
-
-def _engine_body_hz() -> float:
-    from ..analysis.lti import linear_model
-
-    return float(linear_model(_engine()).natural_frequencies[0]) / TWO_PI
-
-
 def _engine_body_hand(engine: bool = True) -> float:
     """Body bounce by hand: the engine rides with the body, suspension and tyre in series."""
-    p = _engine().as_dict()
+    p = _p(ENGINE_FILE)
     if not engine:  # the wrong idea: the body alone on its spring
         return math.sqrt(p["k1"] / p["m1"]) / TWO_PI
     k = p["k1"] * p["k2"] / (p["k1"] + p["k2"])
@@ -348,17 +333,12 @@ def _engine_body_hand(engine: bool = True) -> float:
 def _km_for_20hz() -> float:
     from scipy.optimize import brentq
 
-    from ..analysis.lti import linear_model
-
-    def top(km: float) -> float:
-        return float(linear_model(_engine(km=km)).natural_frequencies[-1]) / TWO_PI - 20.0
-
-    return brentq(top, 1e4, 1e8, xtol=1e-6)
+    return brentq(lambda km: _f_mode(-1, ENGINE_FILE, km=km) - 20.0, 1e4, 1e8, xtol=1e-6)
 
 
 def _km_hand(free_body: bool = True) -> float:
     """At 20 Hz the engine and the body swing against each other (k1 barely holds the body)."""
-    p = _engine().as_dict()
+    p = _p(ENGINE_FILE)
     mass = p["me"] * p["m1"] / (p["me"] + p["m1"]) if free_body else p["me"]
     return (TWO_PI * 20.0) ** 2 * mass
 
@@ -370,6 +350,7 @@ def _ex(nb: int, n: int, task: str, question: str, solution, wrong, **kw) -> Exe
 
 _EOM = "equation of motion as a residual (= 0), with fa the actuator force; zk_d, zk_dd for zk', zk''"
 _C = {"model": "quarter"}
+_N13 = {"model": "engine-mount", "model_file": ENGINE_FILE}
 
 EXERCISES: tuple[Exercise, ...] = (
     _ex(
@@ -693,8 +674,7 @@ EXERCISES: tuple[Exercise, ...] = (
         "m1*zk_dd + cm*(zk_d - ze_d) + km*(zk - ze) + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
         "m1*zk_dd + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
         quantity="eom.zk",
-        model="engine-mount",
-        model_file=ENGINE_FILE,
+        **_N13,
     ),
     _ex(
         13,
@@ -703,11 +683,10 @@ EXERCISES: tuple[Exercise, ...] = (
         "The body-bounce natural frequency [Hz] of the engine-mount car, without the eigenproblem.",
         _engine_body_hand,
         lambda: _engine_body_hand(engine=False),
-        compute=_engine_body_hz,
+        compute=lambda: _f_mode(0, ENGINE_FILE),
         unit="Hz",
         tolerance=0.01,
-        model="engine-mount",
-        model_file=ENGINE_FILE,
+        **_N13,
     ),
     _ex(
         13,
@@ -719,8 +698,7 @@ EXERCISES: tuple[Exercise, ...] = (
         compute=_km_for_20hz,
         unit="N/m",
         tolerance=0.02,
-        model="engine-mount",
-        model_file=ENGINE_FILE,
+        **_N13,
     ),
 )
 

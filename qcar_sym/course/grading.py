@@ -12,8 +12,8 @@ the ratio is a power of ten or 2 pi (a unit slip: mm for m, Hz for rad/s) or ``"
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
+from pathlib import Path
 
 from ..errors import InputError
 
@@ -46,14 +46,9 @@ class Grade:
 def _source(ex):
     """The check engine's model of an exercise: a registered model, or the exercise's model file."""
     from ..check.engine import from_registry, get_model
-
-    if not ex.model_file:
-        return get_model(ex.model)
-    from pathlib import Path
-
     from ..models import load
 
-    return from_registry(load(Path(ex.model_file)).name)
+    return from_registry(load(Path(ex.model_file)).name) if ex.model_file else get_model(ex.model)
 
 
 def _formula(ex, answer: str) -> Grade:
@@ -120,7 +115,7 @@ def grade(exercise_id: str, answer) -> Grade:
     from .exercises import get
 
     ex = get(exercise_id)
-    if ex.model_file and not os.path.isfile(ex.model_file):
+    if ex.model_file and not Path(ex.model_file).is_file():
         raise InputError(
             f"{ex.id} is graded on the model file {ex.model_file}: write it first (its notebook does)"
         )
