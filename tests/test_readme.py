@@ -129,10 +129,13 @@ def test_reference_documents_simulate_and_sweep_keys(capsys):
     _documented(row, "sweep --json rows")
 
 
-def test_reference_documents_every_reproduction_row_key():
-    from qcar_sym.paper.reproduction.report import rows_in_paper_order
+def test_reference_documents_every_reproduction_row_key_and_value_class():
+    from qcar_sym.paper import reproduction as R
 
-    _documented(rows_in_paper_order()[0], "reproduce rows")
+    # the row keys (tests/test_reproduce.py holds the rows to them) and every value of the classes
+    _documented(R.FIELDS, "reproduce rows")
+    for values in (R.STATUSES, R.KINDS, R.SEVERITIES, R.BASES):
+        _documented(values, "reproduce row values")
 
 
 def test_reference_names_every_bench_line():
