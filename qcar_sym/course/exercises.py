@@ -22,6 +22,8 @@ from ..errors import UnknownName
 __all__ = ["EXERCISES", "Exercise", "get", "for_notebook"]
 
 TWO_PI = 2 * math.pi
+#: The model file notebook 13 writes into its working folder (its exercises are graded on it).
+ENGINE_FILE = "engine-mount.toml"
 DEN = "(m1*m2*s**4 + (m1 + m2)*cs*s**3 + (k2*m1 + (m1 + m2)*k1)*s**2 + k2*cs*s + k2*k1)"
 
 
@@ -36,10 +38,11 @@ class Exercise:
     solution: str | Callable[[], float]
     wrong: str | Callable[[], float]
     quantity: str = ""  # formula: the check key
-    model: str = "quarter"
+    model: str = "quarter"  # or the name in ``model_file``
     unit: str = ""
     tolerance: float = 0.0
     compute: Callable[[], float] | None = None
+    model_file: str = ""  # formula and values on this model file (in the working folder)
 
     def value(self) -> float:
         """The package's answer (numeric exercises) [``unit``]."""
@@ -61,9 +64,13 @@ class Exercise:
 
 
 def _vehicle(model: str = "quarter", **changes):
+    """The default design of a model by name, or of a model file (``*.toml``, e.g. :data:`ENGINE_FILE`)."""
+    from pathlib import Path
+
+    from ..models import load
     from ..models.vehicle import Vehicle
 
-    v = Vehicle.default(model)
+    v = Vehicle.default(load(Path(model)) if model.endswith(".toml") else model)
     return v.replace(**changes) if changes else v
 
 
@@ -314,6 +321,28 @@ def _pitch_hand() -> float:
     return math.sqrt((k["f"] * p["a"] ** 2 + k["r"] * p["b"] ** 2) / p["Iy"]) / TWO_PI
 
 
+def _engine_body_hand(engine: bool = True) -> float:
+    """Body bounce by hand: the engine rides with the body, suspension and tyre in series."""
+    p = _p(ENGINE_FILE)
+    if not engine:  # the wrong idea: the body alone on its spring
+        return math.sqrt(p["k1"] / p["m1"]) / TWO_PI
+    k = p["k1"] * p["k2"] / (p["k1"] + p["k2"])
+    return math.sqrt(k / (p["m1"] + p["me"])) / TWO_PI
+
+
+def _km_for_20hz() -> float:
+    from scipy.optimize import brentq
+
+    return brentq(lambda km: _f_mode(-1, ENGINE_FILE, km=km) - 20.0, 1e4, 1e8, xtol=1e-6)
+
+
+def _km_hand(free_body: bool = True) -> float:
+    """At 20 Hz the engine and the body swing against each other (k1 barely holds the body)."""
+    p = _p(ENGINE_FILE)
+    mass = p["me"] * p["m1"] / (p["me"] + p["m1"]) if free_body else p["me"]
+    return (TWO_PI * 20.0) ** 2 * mass
+
+
 def _ex(nb: int, n: int, task: str, question: str, solution, wrong, **kw) -> Exercise:
     kind = "formula" if isinstance(solution, str) else "numeric"
     return Exercise(f"nb{nb:02d}-ex{n}", task, question, kind, solution, wrong, **kw)
@@ -321,6 +350,7 @@ def _ex(nb: int, n: int, task: str, question: str, solution, wrong, **kw) -> Exe
 
 _EOM = "equation of motion as a residual (= 0), with fa the actuator force; zk_d, zk_dd for zk', zk''"
 _C = {"model": "quarter"}
+_N13 = {"model": "engine-mount", "model_file": ENGINE_FILE}
 
 EXERCISES: tuple[Exercise, ...] = (
     _ex(
@@ -635,6 +665,40 @@ EXERCISES: tuple[Exercise, ...] = (
         compute=_pitch_hz,
         unit="Hz",
         tolerance=0.05,
+    ),
+    _ex(
+        13,
+        1,
+        "derive",
+        f"The body's {_EOM}, of the model file {ENGINE_FILE} (the body also feels the engine mount).",
+        "m1*zk_dd + cm*(zk_d - ze_d) + km*(zk - ze) + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
+        "m1*zk_dd + cs*(zk_d - zp_d) + k1*(zk - zp) - fa",
+        quantity="eom.zk",
+        **_N13,
+    ),
+    _ex(
+        13,
+        2,
+        "predict",
+        "The body-bounce natural frequency [Hz] of the engine-mount car, without the eigenproblem.",
+        _engine_body_hand,
+        lambda: _engine_body_hand(engine=False),
+        compute=lambda: _f_mode(0, ENGINE_FILE),
+        unit="Hz",
+        tolerance=0.01,
+        **_N13,
+    ),
+    _ex(
+        13,
+        3,
+        "design",
+        "The mount stiffness km [N/m] that puts the engine mode (the highest frequency) at 20 Hz.",
+        _km_hand,
+        lambda: _km_hand(free_body=False),
+        compute=_km_for_20hz,
+        unit="N/m",
+        tolerance=0.02,
+        **_N13,
     ),
 )
 
