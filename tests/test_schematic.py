@@ -56,5 +56,39 @@ def test_readme_png_is_committed_and_shown():
 
     root = Path(__file__).resolve().parent.parent
     png = root / "docs" / "quarter-car.png"
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
     assert "docs/quarter-car.png" in (root / "README.md").read_text()
+    fig = schematic("quarter")  # the script saves at 100 dpi: a stale PNG has another size
+    try:
+        size = tuple(round(100 * v) for v in fig.get_size_inches())
+    finally:
+        plt.close(fig)
+    assert (int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")) == size
+
+
+def _boxes(fig):
+    """Window extents of the labels (title included) and of the drawn lines."""
+    r = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    texts = [t for t in (*ax.texts, ax.title) if t.get_text()]
+    return [(t.get_text(), t.get_window_extent(r)) for t in texts], [
+        ln.get_window_extent(r) for ln in ax.lines
+    ]
+
+
+@pytest.mark.parametrize("name", models.names())
+def test_schematic_labels_overlap_neither_each_other_nor_the_springs(name):
+    fig = schematic(name)
+    try:
+        fig.canvas.draw()
+        texts, lines = _boxes(fig)
+        for i, (a, box) in enumerate(texts):
+            for b, other in texts[i + 1 :]:
+                assert not box.overlaps(other), f"{name}: {a} overlaps {b}"
+            hit = [k for k, ln in enumerate(lines) if box.overlaps(ln)]
+            assert not hit, f"{name}: {a} overlaps line(s) {hit}"
+            fx0, fy0, fx1, fy1 = fig.bbox.extents
+            assert fx0 <= box.x0 and box.x1 <= fx1 and fy0 <= box.y0 and box.y1 <= fy1, f"{name}: {a} cut off"
+    finally:
+        plt.close(fig)

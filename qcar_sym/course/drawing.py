@@ -5,8 +5,10 @@ the potential energy V, the dampers the terms of the dissipation D, the actuator
 displacements of ``works``; the bodies are the translational coordinates, each with
 its mass (and inertias) read off the kinetic energy T.  A rotation belongs to the body
 whose coordinate appears with it in every element.  Levels are counted up from the
-road; a wheel stands above its road contact (``Road.x`` forward, ``Road.track`` left
-or right drawn in an oblique view), a body above the points it rests on.
+road; a wheel stands above its road contact (``Road.x`` forward; ``Road.track`` left or
+right drawn beside it, a developed view), a body above the points it rests on.  The
+figure is sized from the drawing (``_INCH`` per drawing unit), so labels keep their size
+against the springs whatever the model.
 """
 
 from __future__ import annotations
@@ -18,13 +20,16 @@ import sympy as sp
 
 from ..derivation.model import definition, symbols
 from ..models import get as get_model
+from .figures import finish
 
 __all__ = ["schematic"]
 
-_LEVEL = 1.7  # drawing units between levels
+_LEVEL = 1.9  # drawing units between levels
 _BOX = 0.5  # body box height
-_SIDE = {"left": 1.4, "right": -1.4, "centre": 0.0}
-_OBLIQUE = (0.5, 0.45)  # an offset y draws at (x + 0.5 y, z + 0.45 y)
+_PITCH = 0.95  # between elements side by side (each labelled on its right)
+_SIDE = {"left": 2.1, "right": -2.1, "centre": 0.0}  # a track offset y draws at x + y
+_COLUMN = 4.2  # between neighbouring corners
+_INCH = 0.5  # figure inches per drawing unit
 
 
 @dataclass(frozen=True)
@@ -107,7 +112,8 @@ def _positions(model, elements, level) -> dict[str, tuple[float, float]]:
     d = model.defaults
     xs = {r.name: r.x(d) for r in model.roads}
     gaps = np.diff(sorted(set(xs.values())))
-    scale = max(1.0, 2.6 / gaps.min()) if len(gaps) else 1.0
+    width = 2 * max(abs(_SIDE.get(r.track, 0.0)) for r in model.roads) + _COLUMN
+    scale = max(1.0, width / gaps.min()) if len(gaps) else 1.0
     pos = {r.name: (scale * xs[r.name], _SIDE.get(r.track, 0.0)) for r in model.roads}
     for n in sorted((n for n in level if n not in pos), key=level.get):
         below = [
@@ -121,7 +127,7 @@ def _positions(model, elements, level) -> dict[str, tuple[float, float]]:
 
 
 def _project(x: float, y: float, z: float) -> tuple[float, float]:
-    return x + _OBLIQUE[0] * y, z + _OBLIQUE[1] * y
+    return x + y, z
 
 
 def _spring(ax, X, z0, z1, style):
@@ -182,14 +188,13 @@ def _draw_elements(ax, elements, level, pos) -> dict[str, list[float]]:
     for (up, lo), group in groups.items():
         x, y = pos[lo]
         z0 = level[lo] * _LEVEL + (_BOX / 2 if level[lo] else 0.0)
-        z1 = level[up] * _LEVEL - _BOX / 2 + _OBLIQUE[1] * (pos[up][1] - y)
+        Z1 = level[up] * _LEVEL - _BOX / 2
         X, Z0 = _project(x, y, z0)
-        Z1 = Z0 + (z1 - z0)
         for i, e in enumerate(group):
-            Xi = X + 0.5 * (i - (len(group) - 1) / 2)
+            Xi = X + _PITCH * (i - (len(group) - 1) / 2)
             style = {"color": "0.45" if e.zero else "k", "lw": 1.2, "ls": "--" if e.zero else "-"}
             _DRAW[e.kind](ax, Xi, Z0, Z1, style)
-            ax.text(Xi + 0.06, (Z0 + Z1) / 2, f"${e.label}$", fontsize=8, va="center")
+            ax.text(Xi + 0.14, (Z0 + Z1) / 2, f"${e.label}$", fontsize=8, va="center")
             for n in (up, lo):
                 span.setdefault(n, []).append(Xi)
     return span
@@ -226,15 +231,17 @@ def _draw_bodies(ax, model, level, pos, span, owner):
             ax.text(xc, Z + _BOX / 2 + 0.32, f"${latex[r]}$", ha="center", fontsize=10)
 
 
-def _draw_roads(ax, model, pos):
-    """Hatched ground under each contact, with the road elevation's arrow and symbol."""
+def _draw_roads(ax, model, pos, span):
+    """Hatched ground under each contact (as wide as its elements), with the road
+    elevation's arrow and symbol on its left."""
     for r in model.roads:
         X, Z = _project(*pos[r.name], 0.0)
-        ax.plot([X - 0.4, X + 0.4], [Z, Z], color="k", lw=1.5)
-        for h in np.linspace(X - 0.35, X + 0.35, 6):
+        lo, hi = min(span.get(r.name, [X])) - 0.4, max(span.get(r.name, [X])) + 0.4
+        ax.plot([lo, hi], [Z, Z], color="k", lw=1.5)
+        for h in np.linspace(lo + 0.05, hi - 0.05, max(4, round(4 * (hi - lo)))):
             ax.plot([h, h - 0.08], [Z, Z - 0.1], color="k", lw=0.8)
-        ax.annotate("", (X - 0.5, Z + 0.35), (X - 0.5, Z), arrowprops={"arrowstyle": "->", "lw": 1.0})
-        ax.text(X - 0.47, Z + 0.2, f"${r.latex}$", fontsize=10, ha="right")
+        ax.annotate("", (lo - 0.12, Z + 0.45), (lo - 0.12, Z), arrowprops={"arrowstyle": "->", "lw": 1.0})
+        ax.text(lo - 0.2, Z + 0.22, f"${r.latex}$", fontsize=10, ha="right", va="center")
 
 
 def schematic(model):
@@ -265,12 +272,16 @@ def schematic(model):
     level = _levels(model, elements)
     elements = _oriented(elements, level)
     pos = _positions(model, elements, level)
-    fig, ax = plt.subplots(figsize=(6.4, 1.2 + 1.3 * max(level.values())))
+    fig, ax = plt.subplots()
     span = _draw_elements(ax, elements, level, pos)
     _draw_bodies(ax, model, level, pos, span, owner)
-    _draw_roads(ax, model, pos)
-    ax.set_aspect("equal")
-    ax.autoscale_view()
+    _draw_roads(ax, model, pos, span)
+    ax.autoscale_view(tight=True)
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    x0, x1, y0, y1 = x0 - 1.0, x1 + 1.1, y0 - 0.2, y1 + 0.7  # room for the labels outside
+    ax.set(xlim=(x0, x1), ylim=(y0, y1), aspect="equal")
+    fig.set_size_inches(round(max(6.4, _INCH * (x1 - x0)), 2), round(_INCH * (y1 - y0) + 0.4, 2))
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=1 - 0.4 / fig.get_figheight())
     ax.axis("off")
     ax.set_title(model.title, fontsize=10)
-    return fig
+    return finish(fig)

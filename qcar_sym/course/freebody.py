@@ -17,6 +17,7 @@ import sympy as sp
 from ..derivation.model import definition, symbols
 from ..models import get as get_model
 from .drawing import _elements, _levels
+from .figures import finish
 from .mathtext import latex
 
 __all__ = ["Force", "body_forces", "free_body_diagrams"]
@@ -128,4 +129,4 @@ def free_body_diagrams(model):
         _panel(ax, model, n, body_forces(model, n), level)
     fig.suptitle(f"Free bodies of the {model.title} (forces positive up)", fontsize=10)
     fig.tight_layout()
-    return fig
+    return finish(fig)
