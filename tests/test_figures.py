@@ -125,3 +125,16 @@ def test_shared_inner_axes_and_categories_and_switched_off_axes_are_exempt(fig):
     top.axis("off")
     top.set_ylabel("")
     assert axis_problems(fig) == []
+
+
+def test_a_figure_legend_on_the_data_fails(fig):
+    ax = fig.add_subplot()
+    x = np.linspace(0.0, 1.0, 200)
+    _ = ax.plot(x, 0.5 + 0 * x, label="a line through the middle")
+    ax.set(xlabel="$t$ [s]", ylabel="$z$ [m]", ylim=(0, 1))
+    leg = fig.legend(loc="center")
+    problems = axis_problems(fig)
+    assert len(problems) == 1 and problems[0].startswith("axes 1: figure legend covers"), problems
+    leg.remove()
+    _ = fig.legend(loc="upper left")  # in the figure's corner, above the axes
+    assert axis_problems(fig) == []

@@ -193,3 +193,29 @@ def test_jupyterlab_loads_the_widget_manager_of_the_pinned_jupyterlab_widgets():
     assert install["packageName"] == "jupyterlab_widgets"  # a prebuilt extension: no build step
     caret = manager["dependencies"]["@jupyterlab/application"]  # "^4.0.0"
     assert caret.startswith("^") and version("jupyterlab").split(".")[0] == caret[1:].split(".")[0]
+
+
+def _slider_cell():
+    """Notebook 04's setup cell and its slider cell, as one program (the live version)."""
+    cells = json.loads(next(ROOT.glob("notebooks/04-*.ipynb")).read_text())["cells"]
+    code = ["".join(c["source"]) for c in cells if c["cell_type"] == "code"]
+    sliders = next(c for c in code if "widgets.FloatSlider(" in c)
+    grid = next(ln for c in code for ln in c.splitlines() if ln.startswith("w = np.geomspace("))
+    return code[0].replace("%matplotlib inline", ""), grid, sliders
+
+
+def test_sliders_at_their_ends_redraw_figures_that_pass_finish(monkeypatch):
+    setup, grid, sliders = _slider_cell()
+    ns: dict = {}
+    exec(setup + "\n" + grid, ns)  # noqa: S102 - the notebook's own code
+    exec(sliders.replace("display(panel, out)", ""), ns)  # noqa: S102
+    drawn = []
+    monkeypatch.setattr(plt, "show", lambda *a, **k: drawn.append(plt.gcf()))
+    S = ns["sliders"]
+    base = {n: s.value for n, s in S.items()}
+    cars = [{n: s.min for n, s in S.items()}, {n: s.max for n, s in S.items()}]  # every slider at an end
+    cars += [base | {n: (s.min, s.max)[i % 2]} for i, (n, s) in enumerate(S.items())]  # one at a time
+    for values in cars:
+        ns["explore"](**values)  # finish raises on a breach
+        plt.close("all")
+    assert len(drawn) == len(cars) == 7

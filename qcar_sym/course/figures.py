@@ -3,7 +3,7 @@
 Every axis of a plot is labelled with its unit in brackets (``[rad/s]``, ``[1]`` for a
 ratio): x and y, the z axis of a 3-D axes, the long axis of a colorbar and the axes of an
 inset.  Every logarithmic axis shows at least two tick labels (one label cannot tell a
-decade).  A legend inside an axes covers none of its plotted points.  Exempt: an axes
+decade).  No legend (an axes' or the figure's) covers a plotted point.  Exempt: an axes
 switched off (a schematic, a text panel), an axis whose ticks are categories (no tick label
 is a number: ``body z_k``, ``iso8608:C``) and an unlabelled axis that shows no tick labels (the inner axis of subplots
 sharing it: its values are read off the neighbour).
@@ -73,17 +73,22 @@ def _points(ax) -> np.ndarray:
     return np.vstack(pts) if pts else np.empty((0, 2))
 
 
-def _legend_problem(ax, renderer) -> list[str]:
-    leg = ax.get_legend()
-    if leg is None or not leg.get_visible():
-        return []
-    box = leg.get_window_extent(renderer)
-    inside = box.intersection(box, ax.get_window_extent(renderer))
-    if inside is None:
-        return []
-    p = _points(ax)
-    hit = (p[:, 0] > inside.x0) & (p[:, 0] < inside.x1) & (p[:, 1] > inside.y0) & (p[:, 1] < inside.y1)
-    return [f"legend covers {int(hit.sum())} plotted point(s)"] if hit.any() else []
+def _legend_problem(ax, legends, renderer) -> list[str]:
+    """A line per legend (the axes' own, the figure's) that lies on a plotted point of ``ax``."""
+    out = []
+    for leg in legends:
+        if leg is None or not leg.get_visible():
+            continue
+        box = leg.get_window_extent(renderer)
+        inside = box.intersection(box, ax.get_window_extent(renderer))
+        if inside is None:
+            continue
+        p = _points(ax)
+        hit = (p[:, 0] > inside.x0) & (p[:, 0] < inside.x1) & (p[:, 1] > inside.y0) & (p[:, 1] < inside.y1)
+        if hit.any():
+            whose = "legend" if leg is ax.get_legend() else "figure legend"
+            out.append(f"{whose} covers {int(hit.sum())} plotted point(s)")
+    return out
 
 
 def axis_problems(fig) -> list[str]:
@@ -119,7 +124,7 @@ def axis_problems(fig) -> list[str]:
         names = ("x", "y", "z") if hasattr(ax, "zaxis") else ("x", "y")
         for name in names:
             out += [f"axes {i}: {p}" for p in _axis_checks(name, getattr(ax, f"{name}axis"))]
-        out += [f"axes {i}: {p}" for p in _legend_problem(ax, renderer)]
+        out += [f"axes {i}: {p}" for p in _legend_problem(ax, [ax.get_legend(), *fig.legends], renderer)]
     return out
 
 

@@ -1,7 +1,9 @@
 """Figures of the linear analysis (Figs. 2-4 and the sensitivity sweeps).
 
 Each function draws on a given matplotlib Axes and returns the numbers it drew, so
-notebooks can print a summary next to every figure.
+notebooks can print a summary next to every figure.  They draw part of a figure, so the
+caller checks the whole with :func:`qcar_sym.course.figures.finish` once it is labelled
+(``schematic`` and ``free_body_diagrams`` draw whole figures and finish them themselves).
 """
 
 from __future__ import annotations
