@@ -105,7 +105,7 @@ def test_the_notebooks_have_figures_to_check():
     assert sum(1 for p in NOTEBOOKS for _ in _image_cells(p)) >= 25
 
 
-OTHERS = {"13": "notebook 13 is another helper's: its cell 10 (three |H| curves) calls no finish()"}
+OTHERS: dict[str, str] = {}
 
 
 @pytest.mark.parametrize(
