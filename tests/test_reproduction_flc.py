@@ -80,7 +80,10 @@ def test_fig19_numbers_by_an_independent_loop(which):
         peak = 100 * (np.abs(acc_f[:n]).max() / np.abs(acc_p[:n]).max() - 1)
         assert study["windows"][T]["rms_change"] == pytest.approx(mine, abs=0.05), (which, T)
         assert study["windows"][T]["peak_change"] == pytest.approx(peak, abs=0.05), (which, T)
-    assert study["limit_cycle_N"] == pytest.approx(np.abs(fa[-2000:]).max(), abs=1.0)
+    # the one limit-cycle test: RMS force over the last second (1000 samples at FS) against 1 N
+    tail_rms = np.sqrt(np.mean(fa[-1000:] ** 2))
+    assert study["cycle"].tail_rms == pytest.approx(tail_rms, abs=1.0)
+    assert study["cycle"].sustained == (tail_rms > 1.0)
     # the row's verdict follows from these numbers: the claim holds when RMS and peak fall in every window
     row = next(s for s in R.specs() if s.id == "flc-fig19").row()
     holds = all(

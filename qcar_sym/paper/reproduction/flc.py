@@ -13,6 +13,8 @@ from functools import cache
 import numpy as np
 
 from qcar_sym.paper import printed as paper
+from qcar_sym.simulation.limit_cycle import THRESHOLD as LC_THRESHOLD
+from qcar_sym.simulation.limit_cycle import WINDOW_S as LC_WINDOW_S
 
 from . import GIVEN, NOT_REPRODUCIBLE, AtMost, Same, Spec
 
@@ -25,8 +27,6 @@ NB10 = "notebooks/10-paper-errata.ipynb"
 MATLAB_DEFAULT_MF = ((-0.4, 0.0, 0.4), (0.1, 0.5, 0.9), (0.6, 1.0, 1.4))
 #: Windows [s] over which the bump response is measured (the bump is over within the first).
 WINDOWS = (3.0, 10.0)
-#: |fa| over the last TAIL seconds above LIMIT_CYCLE_N counts as a sustained oscillation.
-TAIL, LIMIT_CYCLE_N = 2.0, 1.0
 FS = 1000.0
 
 
@@ -67,6 +67,7 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
     from qcar_sym.control.baselines import Fuzzy
     from qcar_sym.control.flc import FuzzyController
     from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.simulation.limit_cycle import limit_cycle
     from qcar_sym.simulation.model_simulate import simulate_model_road
 
     car = Vehicle.default("quarter")
@@ -83,9 +84,8 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
             "peak_change": 100 * (np.abs(b).max() / np.abs(a).max() - 1),
             "tyre_rms_change": 100 * (rms(tb) / rms(ta) - 1),
         }
-    tail = int(round(TAIL * FS))
-    out["limit_cycle_N"] = float(np.abs(f.u[-tail:, 0]).max())
-    out["force"] = f.u[:, 0]  # fa [N], for qcar_sym.simulation.limit_cycle
+    out["force"] = f.u[:, 0]  # fa [N]
+    out["cycle"] = limit_cycle(out["force"], FS)  # the one test (notebooks 09, 10)
     return out
 
 
@@ -143,8 +143,12 @@ def _case_text(study: dict) -> str:
     parts = [
         f"{T:g} s: RMS {ws[T]['rms_change']:+.1f} %, peak {ws[T]['peak_change']:+.1f} %" for T in WINDOWS
     ]
-    lc = study["limit_cycle_N"]
-    cyc = f"limit cycle of {lc:.0f} N" if lc > LIMIT_CYCLE_N else "no limit cycle"
+    lc = study["cycle"]
+    cyc = (
+        f"limit cycle, RMS {lc.tail_rms:.0f} N over the last {lc.window_s:g} s"
+        if lc.sustained
+        else "no limit cycle"
+    )
     return f"half-base {study['width']:g} ({'; '.join(parts)}; {cyc})"
 
 
@@ -184,8 +188,12 @@ def _fig19_reason(c) -> str:
 
 def _limit_cycle():
     w = widths()
-    lc = {k: bump_study(v)["limit_cycle_N"] for k, v in w.items()}
-    return dict(value=lc["MATLAB default"], lc=lc, ours=", ".join(f"{k}: {v:.0f} N" for k, v in lc.items()))
+    lc = {k: bump_study(v)["cycle"] for k, v in w.items()}
+    return dict(
+        value=lc["MATLAB default"].tail_rms,
+        lc=lc,
+        ours=", ".join(f"{k}: RMS {v.tail_rms:.0f} N over the last {v.window_s:g} s" for k, v in lc.items()),
+    )
 
 
 def _limit_cycle_reason(c) -> str:
@@ -193,11 +201,19 @@ def _limit_cycle_reason(c) -> str:
     names = {"MATLAB default": "MATLAB's default shapes", "ours": "our shapes"}
     for k, v in c["lc"].items():
         k = names.get(k, k)
-        if v > LIMIT_CYCLE_N:
-            parts.append(f"with {k} the FLC sustains a wheel-hop limit cycle of {v:.0f} N")
+        if v.sustained:
+            parts.append(
+                f"with {k} the FLC sustains a wheel-hop limit cycle (RMS {v.tail_rms:.0f} N over the last {v.window_s:g} s)"
+            )
         else:
-            parts.append(f"with {k} the force dies out ({v:.0f} N over the last {TAIL:g} s)")
-    text = "; ".join(parts) + ": the membership shapes decide."
+            parts.append(
+                f"with {k} the force dies out (RMS {v.tail_rms:.2g} N over the last {v.window_s:g} s)"
+            )
+    thr = next(iter(c["lc"].values())).threshold
+    text = (
+        "; ".join(parts)
+        + f" (qcar_sym.simulation.limit_cycle, threshold {thr:g} N): the membership shapes decide."
+    )
     return text[0].upper() + text[1:]
 
 
@@ -218,11 +234,9 @@ def _road_holding():
 def _road_holding_reason(c, verdict: str) -> str:
     """Conditional on the membership family: both families' body-acceleration and tyre-force
     RMS changes per window and their limit-cycle verdicts (:func:`qcar_sym.simulation.limit_cycle`)."""
-    from qcar_sym.simulation.limit_cycle import limit_cycle
-
     parts = []
     for name, st in c["studies"].items():
-        ws, lc = st["windows"], limit_cycle(st["force"], FS)
+        ws, lc = st["windows"], st["cycle"]
         cyc = (
             f"limit cycle, RMS {lc.tail_rms:.0f} N over the last {lc.window_s:g} s"
             if lc.sustained
@@ -324,10 +338,10 @@ def specs() -> list[Spec]:
         Spec(
             "flc-limit-cycle",
             "sec. 12, Fig. 19",
-            f"sustained oscillation after the bump (|fa| over the last {TAIL:g} s of {max(WINDOWS):g} s)",
+            f"sustained oscillation after the bump (RMS fa over the last {LC_WINDOW_S:g} s of {max(WINDOWS):g} s)",
             "none shown",
             _limit_cycle,
-            AtMost(LIMIT_CYCLE_N),
+            AtMost(LC_THRESHOLD),
             _limit_cycle_reason,
             _limit_cycle_reason,
             f"{NB10} sec. 1",
