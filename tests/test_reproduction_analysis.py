@@ -5,6 +5,8 @@ status is then asserted to follow from that number under the row's stated rule (
 unit of the paper's last printed digit), so the asserts fail if either side changes.
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -117,9 +119,9 @@ def test_eigenvector_sign_repair_recomputed(rows):
 
     before = resid(V[:, 2])
     fixed = V[:, 2].copy()
-    rows_1based = [
-        int(x) for x in rows["sec3-eigvec-34"]["reason"].split("rows ")[1].split(" (")[0].split(" and ")
-    ]
+    # the search's first hit (smallest residual first): "make it equal: rows 2 and 3 (residual ...)"
+    first = re.search(r"equal[:,] rows ([\d and]+?) \(", rows["sec3-eigvec-34"]["reason"]).group(1)
+    rows_1based = [int(x) for x in first.split(" and ")]
     for i in rows_1based:
         fixed[i - 1] = -fixed[i - 1].real + 1j * fixed[i - 1].imag
     assert resid(fixed) < before / 100

@@ -16,6 +16,12 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 from scipy.optimize import minimize, minimize_scalar
+from sympy.parsing.sympy_parser import (
+    convert_xor,
+    implicit_multiplication,
+    parse_expr,
+    standard_transformations,
+)
 
 from qcar_sym.paper.reproduction import FIELDS, STATUSES
 from qcar_sym.paper.reproduction import rms as rep
@@ -221,7 +227,11 @@ def _formula_rows(rows):
     syms = {n: sp.Symbol(n) for n in NAMES}
     for eq, key in ((29, "acc"), (30, "travel"), (31, "tyre")):
         text = rows[f"eq{eq}"]["ours"]
-        bracket = sp.sympify(text[text.index("[") + 1 : text.rindex("]")], locals=syms)
+        # the row shows readable mathematics (products as spaces, powers as ^): parsed back as such
+        tr = standard_transformations + (implicit_multiplication, convert_xor)
+        bracket = parse_expr(
+            text[text.index("[") + 1 : text.rindex("]")], local_dict=syms, transformations=tr
+        )
         val = float(bracket.subs({syms[n]: TAB1[n] for n in NAMES}))
         want = got[key] ** 2 / Q * (G**2 if eq == 31 else 1)
         assert val == pytest.approx(want, rel=1e-7), eq

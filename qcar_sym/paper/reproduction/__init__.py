@@ -47,6 +47,7 @@ __all__ = [
     "EDIT_CLASSES",
     "as_printed",
     "kind_of",
+    "math_text",
     "primes",
     "severity",
     "within_printed",
@@ -516,13 +517,14 @@ class Spec:
             if kind == "typesetting":
                 if "as printed in our copy" not in reason.lower():
                     raise ValueError(f"{self.id}: a typesetting reason must say 'as printed in our copy'")
-                reason += f" Edit found ({edits[0][0]}): {'; '.join(d for _, d in edits)}."
+                if not all(d in reason for _, d in edits):  # the reason names the edit the search found
+                    reason += f" Edit found ({edits[0][0]}): {'; '.join(d for _, d in edits)}."
         ours = self.show(ctx) if self.show is not None else ctx.get("ours", ctx["value"])
         return {
             "id": self.id,
             "where": self.where,
             "quantity": self.quantity,
-            "paper": self.paper,
+            "paper": primes(self.paper),
             "ours": primes(ours) if isinstance(ours := _plain(ours), str) else ours,
             "status": status,
             "reason": primes(reason),
@@ -559,7 +561,28 @@ def primes(text: str) -> str:
     """
     for pattern, repl in _PRIMES:
         text = pattern.sub(repl, text)
-    return text
+    return text.replace("**", "^")
+
+
+def math_text(x) -> str:
+    """A SymPy expression (or matrix, or list of them) as readable plain mathematics: a product as a
+    space, a power as ``^``, time derivatives as primes (no ``*``, ``**``, ``Derivative(``).
+
+    Parameters
+    ----------
+    x : sympy.Expr or sympy.Matrix or list
+        What a row's text shows.
+
+    Examples
+    --------
+    >>> zk, zp = sp.Function("zk")(sp.Symbol("t")), sp.Function("zp")(sp.Symbol("t"))
+    >>> math_text(sp.Symbol("cs") * (zk.diff() - zp.diff()) + sp.Symbol("m1") ** 2)
+    "cs (zk' - zp') + m1^2"
+    """
+    if isinstance(x, sp.MatrixBase):
+        x = x.tolist()
+    text = primes(sp.sstr(x)).replace("**", "^")
+    return re.sub(r"(?<=[\w)'])\*(?=[\w(])", " ", text)
 
 
 def _plain(x):

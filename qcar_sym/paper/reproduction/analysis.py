@@ -15,7 +15,10 @@ from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
 from . import AtMost, Near, Rounds, Same, Spec, half_unit, within_printed
-from .equations import listing_rows, matrix_edits, token_edit_classes
+from .edit_search import Found, search, sign_flips
+from .equations import listing_rows, matrix_search, token_edit_classes
+
+_EYE4 = "[1 0 0 0; 0 1 0 0; 0 0 1 0; 0 0 0 1]"
 
 ORDER = 20
 NB2 = "02-modes-and-poles.ipynb"
@@ -84,16 +87,25 @@ def eigenvector_sign_repair(cols=(2, 3)) -> dict:
     """
     V0 = np.array(paper.SEC3_EIG_V)
     before = max(eigenvector_residual(V0, j) for j in cols)
-    best = None
+    best, tried = None, []
     for k in (1, 2):
         for rows in itertools.combinations(range(4), k):
             V = V0.copy()
             for i in rows:
                 V[i, list(cols)] = -V[i, list(cols)].real + 1j * V[i, list(cols)].imag
             r = max(eigenvector_residual(V, j) for j in cols)
+            tried.append((r, [i + 1 for i in rows]))
             if best is None or r < best[0]:
                 best = (r, rows)
-    return {"before": before, "after": best[0], "rows": [i + 1 for i in best[1]]}
+    hits = tuple(
+        f"rows {' and '.join(map(str, rows))} (residual {r:.0e})" for r, rows in sorted(tried) if r <= 1e-3
+    )
+    return {
+        "before": before,
+        "after": best[0],
+        "rows": [i + 1 for i in best[1]],
+        "found": Found("minus sign", len(tried), hits),
+    }
 
 
 def _num(id, where, quantity, printed, value, holds, fails, evidence, checks="value", ours=None):
@@ -289,14 +301,26 @@ def _a31():
     A_plus[2, 0] = car.k1 / car.m1  # the listing as printed
     B = _ctx()["B"]
     cl_plus = np.linalg.eigvals(A_plus - B[:, [0]] @ routes.paper_k())
-    return dict(value=needed, listing=car.k1 / car.m1, cl_plus=cl_plus, ours=_f(A[2, 0]))
+    found = search("minus sign", sign_flips(A_plus), lambda E: _matches_sec4_printout(E, B))
+    return dict(value=needed, listing=car.k1 / car.m1, cl_plus=cl_plus, found=found, ours=_f(A[2, 0]))
+
+
+def _matches_sec4_printout(A, B) -> bool:
+    """The listing's A gives sec. 4's printout: C = A + A^T to the printed digits and eig(A - B K) to 1e-5."""
+    printed_C = [x for r in paper.SEC4["C"] for x in r]
+    C = (A + A.T) / 1e3
+    if not all(within_printed(p, v) for p, v in zip(printed_C, C.ravel(), strict=True)):
+        return False
+    cl = np.linalg.eigvals(A - B[:, [0]] @ routes.paper_k())
+    return routes.pole_set_distance(cl, paper.SEC4["closed_loop"]) <= 1e-5
 
 
 def _q_listing():
     rows = listing_rows(paper.SEC4_LISTING_Q)
     return dict(
         value=rows,
-        edit=matrix_edits(paper.SEC4_LISTING_Q, (4, 4, 4, 4)),
+        edit=matrix_search(paper.SEC4_LISTING_Q, _EYE4)["edit"],
+        tried=matrix_search(paper.SEC4_LISTING_Q, _EYE4)["tried"],
         ours=f"entries per row {list(rows)}",
     )
 
@@ -509,21 +533,13 @@ def specs() -> list[Spec]:
             AtMost(1e-3),
             lambda c: f"Satisfy (A - s B) v = 0 (relative residual {c['value']:.0e}).",
             lambda c: (
-                f"As printed in our copy the residual is {c['value']:.1e}; flipping the sign of the real parts "
-                f"in rows {' and '.join(map(str, c['repair']['rows']))} (both columns) brings it to "
-                f"{c['repair']['after']:.0e}: two real-part signs are flipped."
+                f"As printed in our copy the residual is {c['value']:.1e}; flipping the signs of the real parts of "
+                f"one or two rows (both columns), {c['repair']['found'].text()} "
+                ": real-part signs lost in our copy (the smallest residual first)."
             ),
             f"{NB2} sec. 4",
             checks="listing",
-            edits=lambda c: (
-                [
-                    ("minus sign", f"real part of row {r}, column {j}")
-                    for r in c["repair"]["rows"]
-                    for j in (3, 4)
-                ]
-                if c["repair"]["after"] <= 1e-3
-                else []
-            ),
+            edits=lambda c: c["repair"]["found"].edits(),
         ),
         Spec(
             "eq10-zeta1",
@@ -779,8 +795,9 @@ def specs() -> list[Spec]:
             "Four rows of four.",
             lambda c: (
                 f"As printed in our copy rows of {', '.join(map(str, c['value']))} entries, which MATLAB rejects; the "
-                f"printed C = A + A^T (row sec4-C) needs a valid Q = I, and a search finds the {len(c['edit'])} token "
-                f"edits that restore one ({'; '.join(c['edit'])}), of two classes (a digit and a separator), so "
+                f"printed C = A + A^T (row sec4-C) needs Q = I, and a search over the {c['tried']} distinct literals "
+                f"at most {len(c['edit'])} token edits make finds the fewest that give it, {len(c['edit'])} ({'; '.join(c['edit'])}), "
+                f"of {len({k for k, _ in token_edit_classes(c['edit'])})} classes ({', '.join(sorted({k for k, _ in token_edit_classes(c['edit'])}))}), so "
                 "no single lost glyph class explains it: a garbled math-mode listing. X = lyap(A, Q) is then never used."
             ),
             f"{NB3} sec. 2",
@@ -838,15 +855,12 @@ def specs() -> list[Spec]:
                 f"As printed in our copy A(3,1) = +{c['listing']:.0f}; the printed C(1,3) needs A(3,1) = "
                 f"{c['value']:.1f}, and with +{c['listing']:.0f} eig(A - BK) would have a pole at "
                 f"{c['cl_plus'].real.max():.4f}{' (unstable)' if c['cl_plus'].real.max() > 0 else ''} instead of the "
-                "printed ones: the single-token edit (a leading minus, lost in our copy) makes both agree."
+                f"printed ones; flipping the sign of one non-zero entry of the listing's A, {c['found'].text()} "
+                "(printed C and eig(A - BK) both agree): a leading minus lost in our copy."
             ),
             f"{NB3} sec. 2",
             checks="listing",
-            edits=lambda c: (
-                [("minus sign", f"A(3,1) = +{c['listing']:.0f} -> -{c['listing']:.0f}")]
-                if abs(c["value"] + c["listing"]) <= 5e-2
-                else []
-            ),
+            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "sec4-eig-A-BK",

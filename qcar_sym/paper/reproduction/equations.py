@@ -14,7 +14,8 @@ from qcar_sym.models.symbols import s, signal, sym, t
 from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
-from . import GIVEN, NOT_REPRODUCIBLE, Rounds, Same, Spec, Zero
+from . import GIVEN, NOT_REPRODUCIBLE, Rounds, Same, Spec, Zero, math_text
+from .edit_search import column_orders, digit_deletions, overdots, search
 
 ORDER = 10
 NB = "01-equations-of-motion.ipynb"
@@ -74,6 +75,45 @@ def matrix_edits(matrix: str, expected: tuple[int, ...], most: int = 2) -> tuple
     return ()
 
 
+def matrix_search(matrix: str, expected: str, most: int = 2) -> dict:
+    """Every sequence of up to ``most`` token edits (delete a token, insert a ``0`` or a row break) of a
+    printed MATLAB matrix literal, kept when the edited literal IS ``expected`` (same entries, same rows).
+
+    Returns ``tried`` (distinct edited literals), ``hits`` (the distinct literals equal to ``expected``, at
+    the fewest edits, each with the first edit sequence found) and ``edit`` (that sequence, or ``()``).
+
+    Parameters
+    ----------
+    matrix : str
+        A MATLAB matrix literal as printed.
+    expected : str
+        The literal the printout needs, e.g. ``"[1 0 0 0; 0 1 0 0]"``.
+    most : int
+        Most edits tried.
+
+    Examples
+    --------
+    >>> r = matrix_search("[1 0 0; 0 1 0 0]", "[1 0 0 0; 0 1 0 0]")
+    >>> r["edit"], len(r["hits"])
+    (("insert '0' before token 2",), 1)
+    """
+    norm = lambda toks: " ".join(toks).replace(" ; ", ";")  # noqa: E731
+    want = norm(expected.strip().strip("[]").replace(";", " ; ").split())
+    start = matrix.strip().strip("[]").replace(";", " ; ").split()
+    level, seen = [((), start)], {norm(start)}
+    for _ in range(most):
+        nxt = [(done + (what,), toks) for done, old in level for what, toks in _edits(old)]
+        level = []
+        for done, toks in nxt:
+            if norm(toks) not in seen:
+                seen.add(norm(toks))
+                level.append((done, toks))
+        hits = [done for done, toks in level if norm(toks) == want]
+        if hits:
+            return {"tried": len(seen) - 1, "hits": hits, "edit": hits[0]}
+    return {"tried": len(seen) - 1, "hits": [], "edit": ()}
+
+
 def token_edit_classes(edits) -> list[tuple[str, str]]:
     """``(class, description)`` of each token edit of :func:`matrix_edits` (a ``0`` is a digit, a
     ``;`` a separator).
@@ -87,15 +127,21 @@ def token_edit_classes(edits) -> list[tuple[str, str]]:
 
 
 def _digit_edits(c: dict) -> list[tuple[str, str]]:
-    """Search the printed-minus-derived difference for a symbol that is another one with a stray
-    trailing digit (``k21`` for ``k2``) whose replacement makes the difference vanish."""
-    d = c["value"]
-    names = {str(x): x for x in d.free_symbols}
-    for name, x in sorted(names.items()):
-        other = names.get(name[:-1])
-        if name[-1].isdigit() and other is not None and sp.simplify(d.subs(x, other)).is_zero_matrix:
-            return [("digit", f"{name} -> {name[:-1]}")]
-    return []
+    """The digit edits found by :func:`_digit_search` (``c["found"]``)."""
+    return c["found"].edits()
+
+
+def _digit_search(printed, derived):
+    """Every one-digit deletion of every symbol name of ``printed`` that names another symbol:
+    the ones whose substitution makes ``printed`` equal ``derived``."""
+    known = {str(x): x for x in derived.free_symbols | printed.free_symbols}
+    cands = [
+        (what, printed.subs(x, known[new]))
+        for x in sorted(printed.free_symbols, key=str)
+        for what, new in digit_deletions(str(x))
+        if new in known
+    ]
+    return search("digit", cands, lambda e: (e - derived).applyfunc(sp.expand).is_zero_matrix)
 
 
 @cache
@@ -130,7 +176,7 @@ def _eq1(i):
     def f():
         d = paper.eq1()[i] - _ctx()["eom"][i]
         d = sp.factor(d) if i == 0 else sp.simplify(d)
-        return dict(value=d, ours=f"printed - derived = {d}")
+        return dict(value=d, ours=f"printed - derived = {math_text(d)}")
 
     return f
 
@@ -147,14 +193,15 @@ def _mat(i, name):
     def f():
         printed = paper.eq3_5()[i]
         d = printed - _ctx()[name]  # judged by Zero (is_zero)
-        return dict(value=d, printed=printed, ours=str(_ctx()[name].tolist()))
+        found = _digit_search(printed, _ctx()[name])
+        return dict(value=d, printed=printed, found=found, ours=math_text(_ctx()[name]))
 
     return f
 
 
 def _eq6():
     road = _ctx()["E"][:, 1]
-    return dict(value=paper.eq6_road() - road, ours=str(road.tolist()))
+    return dict(value=paper.eq6_road() - road, ours=math_text(road))
 
 
 def _eq7():
@@ -162,34 +209,31 @@ def _eq7():
     lam = sp.Symbol("lambda")
     z = v * sp.exp(lam * t)
     printed = A_ * z - B_ * z  # eq. 7 as printed in our copy: A z - B z
-    dotted = A_ * z - B_ * sp.diff(z, t)  # with the overdot: A z - B z'
     want = (A_ - lam * B_) * v  # eq. 9
+    found = search("overdot", overdots(printed), lambda e: sp.expand(e * sp.exp(-lam * t) - want) == 0)
     d_printed = sp.expand(printed * sp.exp(-lam * t) - want)
-    d_dotted = sp.expand(dotted * sp.exp(-lam * t) - want)
-    return dict(value=d_printed, dotted=d_dotted, ours="A x = B x' with x = (z, z')")
+    return dict(value=d_printed, found=found, ours="A x = B x' with x = (z, z')")
 
 
 def _eq20():
     zk = signal("zk")
-    A = _ctx()["A"]
     x = sp.Matrix([zk, signal("zp"), sp.diff(zk, t), sp.diff(signal("zp"), t)])
     printed = x[0] - x[2]  # "dzk/dt = x1 = x3": x1 = x3
-    dotted = sp.diff(x[0], t) - (A[0, :] * x)[0]  # x1' = x3 (row 1 of A)
-    return dict(value=printed, dotted=sp.simplify(dotted), ours="x1' = x3, x2' = x4")
+    # the derivation: row 1 of A, x1' = x3, i.e. x1' - x3 = 0 identically
+    found = search("overdot", overdots(printed), lambda e: sp.simplify(e) == 0)
+    return dict(value=printed, found=found, ours="x1' = x3, x2' = x4")
 
 
 def _eq21():
     m1, m2, cs, k1, k2 = _p()
-    zk, zp = signal("zk"), signal("zp")
+    zk = signal("zk")
     x3p, _ = paper.eq21_first_form()
-    e = sp.expand(x3p)
-    damp = e.coeff(cs) * cs
-    dotted = e - damp + damp.subs({zk: sp.diff(zk, t), zp: sp.diff(zp, t)}, simultaneous=True)
     eom = _ctx()["eom"][0]  # m1 zk'' + ... - fa = 0
     derived = sp.solve(eom, sp.diff(zk, (t, 2)))[0]
+    found = search("overdot", overdots(x3p), lambda e: sp.simplify(e - derived) == 0)
     return dict(
         value=x3p - derived,
-        dotted=sp.simplify(dotted - derived),
+        found=found,
         dims=_dims(sp.diff(x3p, zk)),
         ours=f"d(x3')/d(zk) printed mixes {_dims(sp.diff(x3p, zk))}",
     )
@@ -209,17 +253,14 @@ def _eq23():
     k2 = sym("k2")
     derived = Z * sp.Matrix([x1, x2]) - sp.Matrix([0, k2 * xr])
     printed = sp.Matrix(paper.eq23())
-    return dict(value=(printed - derived).applyfunc(sp.expand), ours=str(Z.tolist()))
+    return dict(value=(printed - derived).applyfunc(sp.expand), ours=math_text(Z))
 
 
 def _eq24():
     Z = _ctx()["Z"]
     Zp, _ = paper.eq24()
-    return dict(
-        value=(Zp - Z).applyfunc(sp.expand),
-        swapped=(Zp[:, ::-1] - Z).applyfunc(sp.expand),
-        ours=str(Z.tolist()),
-    )
+    found = search("column order", column_orders(Zp), lambda e: (e - Z).applyfunc(sp.expand).is_zero_matrix)
+    return dict(value=(Zp - Z).applyfunc(sp.expand), found=found, ours=math_text(Z))
 
 
 def _eq25():
@@ -227,7 +268,7 @@ def _eq25():
     derived = c["num_zr"].as_expr() / c["den"].as_expr()
     return dict(
         value=paper.eq25() - derived,
-        ours=f"{sp.factor(c['num_zr'].as_expr())}/({c['den'].as_expr()})",
+        ours=f"{math_text(sp.factor(c['num_zr'].as_expr()))}/({math_text(c['den'].as_expr())})",
     )
 
 
@@ -271,7 +312,13 @@ def _sec6_laplace():
     powers = sorted(paper.SEC6_LAPLACE_DEN, reverse=True)
     coeffs = tuple(float(lap.coeff_monomial(s**k)) for k in powers)
     _, den_n = _num_at_tab1()
-    return dict(value=coeffs, powers=powers, degree=lap.degree(), right=tuple(den_n), ours=str(lap.as_expr()))
+    return dict(
+        value=coeffs,
+        powers=powers,
+        degree=lap.degree(),
+        right=tuple(den_n),
+        ours=math_text(sp.nsimplify(lap.as_expr())),
+    )
 
 
 def _ssdata():
@@ -290,9 +337,13 @@ def _sec5_tf():
 
 def _sec5_listing():
     rows = listing_rows(paper.SEC5_LISTING_C)
-    edit = matrix_edits(paper.SEC5_LISTING_C, (4, 4))
+    found = matrix_search(paper.SEC5_LISTING_C, paper.SEC3_LISTING_C)
     return dict(
-        value=rows, sec3=listing_rows(paper.SEC3_LISTING_C), edit=edit, ours=f"entries per row {list(rows)}"
+        value=rows,
+        sec3=listing_rows(paper.SEC3_LISTING_C),
+        edit=found["edit"],
+        found=found,
+        ours=f"entries per row {list(rows)}",
     )
 
 
@@ -397,7 +448,7 @@ def specs() -> list[Spec]:
             Zero(),
             "Identical to the derived body equation.",
             lambda c: (
-                f"The damper term has the wrong sign: printed - derived = {c['value']}; Lagrange and Newton "
+                f"The damper term has the wrong sign: printed - derived = {math_text(c['value'])}; Lagrange and Newton "
                 "both give -cs(zk' - zp')."
             ),
             f"{NB} sec. 3",
@@ -411,7 +462,7 @@ def specs() -> list[Spec]:
             _eq1(1),
             Zero(),
             "Identical to the derived wheel equation.",
-            lambda c: f"Differs from the derived wheel equation by {c['value']}.",
+            lambda c: f"Differs from the derived wheel equation by {math_text(c['value'])}.",
             f"{NB} sec. 3",
             checks="formula",
         ),
@@ -438,7 +489,7 @@ def specs() -> list[Spec]:
             _mat(0, "M"),
             Zero(),
             "Equals the derived M (mk, mp are the paper's other names for m1, m2).",
-            lambda c: f"Differs from the derived M by {c['value'].tolist()}.",
+            lambda c: f"Differs from the derived M by {math_text(c['value'])}.",
             f"{NB} sec. 4",
             checks="formula",
         ),
@@ -450,7 +501,7 @@ def specs() -> list[Spec]:
             _mat(1, "C"),
             Zero(),
             "Equals the derived C (the Jacobian of the damper forces).",
-            lambda c: f"Differs from the derived C by {c['value'].tolist()}.",
+            lambda c: f"Differs from the derived C by {math_text(c['value'])}.",
             f"{NB} sec. 4",
             checks="formula",
         ),
@@ -463,8 +514,8 @@ def specs() -> list[Spec]:
             Zero(),
             "Equals the derived K.",
             lambda c: (
-                f"As printed in our copy K(2,2) is k1 + k21 (printed - derived = {c['value'][1, 1]}); "
-                "k21 is k2 with a stray digit (eq. 6 prints k1 + k2)."
+                f"As printed in our copy K(2,2) is k1 + k21 (printed - derived = {math_text(c['value'][1, 1])}); "
+                f"deleting one digit of a symbol name, {c['found'].text()} (eq. 6 prints k1 + k2)."
             ),
             f"{NB} sec. 4",
             checks="formula",
@@ -478,7 +529,7 @@ def specs() -> list[Spec]:
             _eq6,
             Zero(),
             "The road enters the wheel row through k2, as derived.",
-            lambda c: f"The road column differs from the derived one by {c['value'].tolist()}.",
+            lambda c: f"The road column differs from the derived one by {math_text(c['value'])}.",
             f"{NB} sec. 4",
             checks="formula",
         ),
@@ -492,12 +543,12 @@ def specs() -> list[Spec]:
             "With z = v exp(lambda t) it gives eq. 9.",
             lambda c: (
                 "As printed in our copy both terms multiply z, and z = v exp(lambda t) gives "
-                f"(A - B) v, not eq. 9 (difference {c['value']}); with an overdot on the second z (A z - B z' = 0) "
-                f"the difference is {c['dotted']}: a lost overdot."
+                f"(A - B) v, not eq. 9 (difference {math_text(c['value'])}); putting overdots on its terms, "
+                f"{c['found'].text()}: a lost overdot."
             ),
             f"{NB2} sec. 4",
             checks="formula",
-            edits=lambda c: [("overdot", "B z -> B z'")] if c["dotted"] == 0 else [],
+            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq20",
@@ -508,12 +559,12 @@ def specs() -> list[Spec]:
             Zero(),
             "x1 = x3 holds.",
             lambda c: (
-                f"As printed in our copy x1 = x3 equates zk and zk' (x1 - x3 = {c['value']}); with the lost "
-                f"overdot (x1' = x3) it is row 1 of the derived A (difference {c['dotted']})."
+                f"As printed in our copy x1 = x3 equates zk and zk' (x1 - x3 = {math_text(c['value'])}); row 1 of the "
+                f"derived A is x1' = x3: putting overdots on the terms of x1 - x3, {c['found'].text()}."
             ),
             f"{NB} sec. 5",
             checks="formula",
-            edits=lambda c: [("overdot", "x1 -> x1'")] if c["dotted"] == 0 else [],
+            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq21",
@@ -525,11 +576,11 @@ def specs() -> list[Spec]:
             "Equals the derived x3'.",
             lambda c: (
                 f"As printed in our copy the damper terms multiply zk, zp (d(x3')/d(zk) mixes {c['dims']}); "
-                f"with overdots on them printed - derived = {c['dotted']}: lost overdots."
+                f"putting overdots on one or two of its terms, {c['found'].text()}: lost overdots."
             ),
             f"{NB} sec. 5",
             checks="formula",
-            edits=lambda c: [("overdot", "zk -> zk'"), ("overdot", "zp -> zp'")] if c["dotted"] == 0 else [],
+            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq22",
@@ -539,7 +590,7 @@ def specs() -> list[Spec]:
             _eq22,
             Zero(),
             "Equals row 4 of the derived A and B.",
-            lambda c: f"Differs from row 4 of the derived A, B by {c['value']}.",
+            lambda c: f"Differs from row 4 of the derived A, B by {math_text(c['value'])}.",
             f"{NB} sec. 5",
             checks="formula",
         ),
@@ -565,9 +616,10 @@ def specs() -> list[Spec]:
             "Two rows of four entries.",
             lambda c: (
                 f"As printed in our copy rows of {' and '.join(map(str, c['value']))} entries, which MATLAB rejects; "
-                f"a search over single-token edits finds {len(c['edit'])} ({'; '.join(c['edit'])}) giving sec. 3's "
-                f"{paper.SEC3_LISTING_C} (rows of {' and '.join(map(str, c['sec3']))}), which the printed tf(sys) needs: "
-                "a token lost in our copy."
+                f"of the {c['found']['tried']} distinct literals at most {len(c['edit'])} token edit(s) make, "
+                f"{len(c['found']['hits'])} is sec. 3's {paper.SEC3_LISTING_C} (rows of "
+                f"{' and '.join(map(str, c['sec3']))}), which the printed tf(sys) needs, reached by "
+                f"{len(c['edit'])} edit ({'; '.join(c['edit'])}): a token lost in our copy."
             ),
             f"{NB} sec. 9",
             checks="listing",
@@ -581,7 +633,7 @@ def specs() -> list[Spec]:
             _eq23,
             Zero(),
             "Both lines equal Z(s) q - [0; k2] xr = 0.",
-            lambda c: f"Differs from Z(s) q - [0; k2] xr by {c['value'].tolist()}.",
+            lambda c: f"Differs from Z(s) q - [0; k2] xr by {math_text(c['value'])}.",
             f"{NB} sec. 7",
             checks="formula",
         ),
@@ -589,19 +641,17 @@ def specs() -> list[Spec]:
             "eq24",
             "eq. 24",
             "Laplace-domain matrix",
-            str(paper.eq24()[0].tolist()),
+            math_text(paper.eq24()[0]),
             _eq24,
             Zero(),
             "Equals M s^2 + C s + K.",
             lambda c: (
-                "As printed in our copy the two columns are swapped; with the columns exchanged printed - "
-                f"derived = {c['swapped'].tolist()}."
+                f"As printed in our copy printed - derived = {math_text(c['value'])}; reordering its rows and "
+                f"columns, {c['found'].text()}."
             ),
             f"{NB} sec. 7",
             checks="formula",
-            edits=lambda c: (
-                [("column order", "exchange columns 1 and 2")] if c["swapped"].is_zero_matrix else []
-            ),
+            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq25",
@@ -611,7 +661,7 @@ def specs() -> list[Spec]:
             _eq25,
             Zero(),
             "Symbolically equal to the derived zk/zr.",
-            lambda c: f"Differs from the derived zk/zr by {c['value']}.",
+            lambda c: f"Differs from the derived zk/zr by {math_text(c['value'])}.",
             f"{NB} sec. 8",
             checks="formula",
         ),
@@ -623,7 +673,9 @@ def specs() -> list[Spec]:
             _eq25_label,
             Zero(),
             "The expression is x1/x2.",
-            lambda c: f"The expression is body over road (x1/xr, eq. 24's xr); x1/x2 is {c['x1_over_x2']}.",
+            lambda c: (
+                f"The expression is body over road (x1/xr, eq. 24's xr); x1/x2 is {math_text(c['x1_over_x2'])}."
+            ),
             f"{NB} sec. 8",
             checks="statements",
         ),

@@ -192,7 +192,7 @@ def _limit_cycle():
     return dict(
         value=lc["MATLAB default"].tail_rms,
         lc=lc,
-        ours=", ".join(f"{k}: RMS {v.tail_rms:.0f} N over the last {v.window_s:g} s" for k, v in lc.items()),
+        ours=", ".join(f"{k}: RMS {v.tail_rms:.3g} N over the last {v.window_s:g} s" for k, v in lc.items()),
     )
 
 

@@ -11,7 +11,20 @@ import sympy as sp
 from qcar_sym.paper import printed_rms as paper_rms
 from qcar_sym.road.psd import N0 as _N0
 
-from . import GIVEN, NOT_REPRODUCIBLE, Above, AtMost, Near, NonZero, Rounds, Same, Spec, Zero, as_printed
+from . import (
+    GIVEN,
+    NOT_REPRODUCIBLE,
+    Above,
+    AtMost,
+    Near,
+    NonZero,
+    Rounds,
+    Same,
+    Spec,
+    Zero,
+    as_printed,
+    math_text,
+)
 
 ORDER = 40
 
@@ -86,7 +99,10 @@ def _formula(name, eq):
 
     def f():
         diff = sp.simplify(paper_rms.bracket(eq) - exact_bracket(name))
-        return dict(value=diff, ours=f"pi R V [{exact_bracket(name)}]" + (" (and / g^2)" if eq == 31 else ""))
+        return dict(
+            value=diff,
+            ours=f"pi R V [{math_text(exact_bracket(name))}]" + (" (and / g^2)" if eq == 31 else ""),
+        )
 
     return f
 
@@ -113,11 +129,23 @@ def _limit_b():
 
 
 def _digit_bound_edit(c: dict, hi, tab3) -> list[tuple[str, str]]:
-    """The digit edit of a printed upper bound: dropping one digit (``hi / 10``) brings the bound
-    ratio within :data:`BOUND_RATIO_LIMIT` and Tab. 3's SQP and GA values round to it."""
-    new = float(hi) / 10
-    at = all(abs(float(tab3[m]["k1"]) - new) <= 0.5 for m in ("sqp", "ga"))
-    return [("digit", f"{hi} -> {new:g}")] if at and c["value"] / 10 <= BOUND_RATIO_LIMIT else []
+    """The digit edits of a printed upper bound found by search: every one-digit deletion of ``hi``
+    that keeps the bound above the lower one, brings the range ratio within :data:`BOUND_RATIO_LIMIT`
+    and makes Tab. 3's SQP and GA values round to it (they sit on the bound)."""
+    return _digit_bound_search(c, hi, tab3).edits()
+
+
+def _digit_bound_search(c: dict, hi, tab3):
+    from .edit_search import digit_deletions, search
+
+    lo = float(paper_rms.EQ33_BOUNDS["k1"][0])
+
+    def accept(new: str) -> bool:
+        v = float(new)
+        on_bound = all(abs(float(tab3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
+        return lo < v and v / lo <= BOUND_RATIO_LIMIT and on_bound
+
+    return search("digit", digit_deletions(str(hi)), accept)
 
 
 def _bounds(n):
@@ -545,7 +573,7 @@ def specs() -> list[Spec]:
                 f"eq{eq}",
                 f"sec. 10, eq. {eq}",
                 f"RMS {name} formula",
-                f"pi R V [{paper_rms.bracket(eq)}]",
+                f"pi R V [{math_text(paper_rms.bracket(eq))}]",
                 _formula(name, eq),
                 Zero(),
                 "Equal to the exact variance.",
@@ -623,8 +651,9 @@ def specs() -> list[Spec]:
                     lambda c, hi=hi: (
                         f"As printed in our copy the upper bound {hi} is {c['value']:.1f} x the lower one "
                         f"(the others at most {c['others']:.2f} x); Tab. 3's SQP k1 = {tab3['sqp']['k1']} and GA k1 = "
-                        f"{float(tab3['ga']['k1']):.1f} sit at {float(hi) / 10:g}, which supports an upper bound of "
-                        f"{float(hi) / 10:g} (a digit too many)."
+                        f"{float(tab3['ga']['k1']):.1f} sit on a bound; deleting one digit of {hi}, "
+                        f"{_digit_bound_search(c, hi, tab3).text()} (above the lower bound, a range ratio at most "
+                        f"{BOUND_RATIO_LIMIT:g} and Tab. 3's k1 on it): a digit too many."
                     ),
                     f"{NB07} section 1",
                     checks="formula",
@@ -882,14 +911,22 @@ def _formula_reason(name: str, eq: int):
         from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
         terms = compare(name)
-        pap = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "paper" and not t["in_other"]]
-        ex = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "exact" and not t["in_other"]]
+        pap = [
+            f"{math_text(t['term'])} [{t['dimension']}]"
+            for t in terms
+            if t["side"] == "paper" and not t["in_other"]
+        ]
+        ex = [
+            f"{math_text(t['term'])} [{t['dimension']}]"
+            for t in terms
+            if t["side"] == "exact" and not t["in_other"]
+        ]
         text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
         if EQUATION[name] != eq:
             raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
         ratio = printed_over_exact(name)
         if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
-            text += f" (printed / exact = {ratio})"
+            text += f" (printed / exact = {math_text(ratio)})"
         if name == "tyre_load_ratio":
             # pi R V [bracket]: the intensity q = pi R V (R in m) is in m^2/s
             var = format_dimension(plus(dimension(exact_bracket(name)), dim(*DIMENSIONS["q"])))
