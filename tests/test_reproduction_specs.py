@@ -162,23 +162,30 @@ def test_kinds_follow_from_each_rows_edit_search(evaluated):
             typeset.add(spec.id)
             assert kind_of(spec.checks, []) == CHECKS[spec.checks] != "typesetting"
     assert {"eq5", "eq7", "eq20", "eq21", "eq24", "sec6-names", "sec4-A-listing", "sec5-C-listing"} <= typeset
+    assert {"eq20-zp", "eq21-x4", "sec3-k-listing", "sec3-C-listing", "eq33_k1", "sec3-eigvec-34"} <= typeset
     assert not {"sec4-Q-listing", "flc-rules"} & typeset  # two edit classes; a whole lost row
 
 
 def test_severity_rule_and_basis_on_every_row(evaluated):
-    from qcar_sym.paper.reproduction import BASES, SEVERITIES, severity
+    from qcar_sym.paper.reproduction import BASES, SEVERITIES, SEVERITY_BASES, severity, severity_basis
 
     # the one rule, flipped by each of its inputs
     assert severity("typesetting", "major") == "cosmetic"
     assert severity("derivation", "major") == "major" and severity("derivation", "minor") == "minor"
     assert severity("claim") == "minor" and severity(None, "major") is None
+    assert severity("inconsistency", "major", notation=True) == "cosmetic"
+    assert severity_basis("claim") == "default" and severity_basis("claim", "minor") == "computed"
+    assert severity_basis("claim", "major", notation=True) == "rule" and severity_basis(None) is None
     for spec, _, r in evaluated:
         assert r["basis"] in BASES, spec.id
         if r["status"] == "paper-error":
             assert r["severity"] in SEVERITIES, spec.id
-            assert (r["severity"] == "cosmetic") == (r["kind"] == "typesetting"), spec.id
+            by_rule = r["kind"] == "typesetting" or spec.notation
+            assert (r["severity"] == "cosmetic") == by_rule, spec.id
+            assert r["severity_basis"] == ("rule" if by_rule else r["severity_basis"]), spec.id
+            assert r["severity_basis"] in SEVERITY_BASES, spec.id
         else:
-            assert r["severity"] is None, spec.id
+            assert r["severity"] is None and r["severity_basis"] is None, spec.id
         if r["basis"] == "reading":
             assert "read" in r["reason"].lower(), spec.id  # the reason names the reading
 

@@ -330,3 +330,26 @@ def sec6_laplace_denominator() -> sp.Expr:
     return (
         (m2 * m1 * s**4 + (m1 + m2) * cs * s**3 + (k2 * m1 + (m2 + m1) * k1)) * s**2 + k2 * cs * s + k2 * k1
     )
+
+
+#: sec. 5, eq. 20, second line as printed in our copy: "z_p = x_2, dz_p/dt = x_2 = x_4".
+EQ20_ZP = "dzp/dt = x2 = x4"
+#: sec. 3, the stiffness literal as typed in the first and the third approach (``k = ...``, ``K = ...``).
+SEC3_LISTING_K = "[k1 - k1; -k1 k1 + k2]"
+#: sec. 3, third approach: the damping literal as typed.
+SEC3_LISTING_C3 = "[cs - cs; -cscs]"
+#: sec. 10: the symbol eq. 29 is said to be the RMS of ("the sprung mass acceleration z''_2"), and
+#: eq. 32's name for the same quantity.
+SEC10_EQ29_SUBJECT = {"text": "sprung mass acceleration", "index": "2", "eq32_index": "k"}
+#: Abstract: "for a five chosen design parameters"; sec. 11: "The design variables are m1, m2, Kt, K and C".
+ABSTRACT_DESIGN_PARAMETERS = 5
+SEC11_DESIGN_VARIABLES = ("m1", "m2", "Kt", "K", "C")
+
+
+@cache
+def eq21_states() -> sp.Expr:
+    """Eq. 21, second line ("respectively"): x3' in the states x1..x4 and fa."""
+    m1, m2, cs, k1, k2 = _p()
+    x1, x2, x3, x4 = sp.symbols("x1:5")
+    fa = sp.Symbol("fa")
+    return fa / m1 - k1 / m1 * x1 + k1 / m1 * x2 - cs / m1 * x3 + cs / m1 * x4

@@ -31,6 +31,7 @@ __all__ = [
     "BASES",
     "KINDS",
     "SEVERITIES",
+    "SEVERITY_BASES",
     "STATUSES",
     "Above",
     "AtMost",
@@ -50,6 +51,7 @@ __all__ = [
     "math_text",
     "primes",
     "severity",
+    "severity_basis",
     "within_printed",
 ]
 
@@ -65,6 +67,7 @@ FIELDS = (
     "kind",
     "severity",
     "basis",
+    "severity_basis",
 )
 STATUSES = ("reproduced", "given", "paper-error", "not-reproducible")
 #: What kind of error a ``paper-error`` row is (JSON key ``kind``; null on other rows).
@@ -141,8 +144,16 @@ BASES = {
 }
 
 
-def severity(kind: str | None, consequence: str | None = None) -> str | None:
-    """The one severity rule: typesetting is cosmetic; otherwise the computed consequence
+#: How a paper-error row's severity was obtained (JSON key ``severity_basis``; null on other rows).
+SEVERITY_BASES = {
+    "computed": "the consequence of correcting the row was run (the reason says what changed or did not)",
+    "rule": "by rule: typesetting and notation are cosmetic",
+    "default": "no consequence is run: minor (nothing of the paper's is recomputed from it)",
+}
+
+
+def severity(kind: str | None, consequence: str | None = None, notation: bool = False) -> str | None:
+    """The one severity rule: typesetting and notation are cosmetic; otherwise the computed consequence
     (``"major"`` when running the corrected statement changes a conclusion, a design or a
     stability verdict, ``"minor"`` when it does not), else ``"minor"``.
 
@@ -152,17 +163,45 @@ def severity(kind: str | None, consequence: str | None = None) -> str | None:
         The row's kind (None: not a paper-error row, no severity).
     consequence : str or None
         ``"major"``/``"minor"`` computed by the row from running the corrected statement.
+    notation : bool
+        The row judges a name, label or symbol (cosmetic by rule).
 
     Examples
     --------
     >>> severity("typesetting", "major"), severity("derivation", "major"), severity("listing"), severity(None)
     ('cosmetic', 'major', 'minor', None)
+    >>> severity("inconsistency", notation=True)
+    'cosmetic'
     """
     if kind is None:
         return None
-    if kind == "typesetting":
+    if kind == "typesetting" or notation:
         return "cosmetic"
     return consequence or "minor"
+
+
+def severity_basis(kind: str | None, consequence: str | None = None, notation: bool = False) -> str | None:
+    """How :func:`severity` decided (a key of :data:`SEVERITY_BASES`; None on rows without a kind).
+
+    Parameters
+    ----------
+    kind : str or None
+        The row's kind.
+    consequence : str or None
+        The computed consequence, if the row runs one.
+    notation : bool
+        The row judges a name, label or symbol.
+
+    Examples
+    --------
+    >>> severity_basis("typesetting"), severity_basis("derivation", "minor"), severity_basis("listing")
+    ('rule', 'computed', 'default')
+    """
+    if kind is None:
+        return None
+    if kind == "typesetting" or notation:
+        return "rule"
+    return "computed" if consequence else "default"
 
 
 def within_printed(printed: str, ours: float, rel_floor: float = 0.0) -> bool:
@@ -483,6 +522,8 @@ class Spec:
     basis: str = "computed"
     #: ctx -> [(class, description)]: the edits of the printed text a search found (see :func:`kind_of`)
     edits: Callable[[dict], list] | None = None
+    #: the row judges a name, label or symbol: cosmetic by rule (see :func:`severity`)
+    notation: bool = False
 
     def __post_init__(self):
         if self.on_hold not in (REPRODUCED, GIVEN):
@@ -519,6 +560,13 @@ class Spec:
                     raise ValueError(f"{self.id}: a typesetting reason must say 'as printed in our copy'")
                 if not all(d in reason for _, d in edits):  # the reason names the edit the search found
                     reason += f" Edit found ({edits[0][0]}): {'; '.join(d for _, d in edits)}."
+        cons, why = None, None
+        run = self.consequence or _consequences().get(self.id)
+        if kind and run and kind != "typesetting" and not self.notation:
+            cons = run(ctx)
+            cons, why = cons if isinstance(cons, tuple) else (cons, None)
+            if why:
+                reason += f" Severity {cons}, computed: {why}"
         ours = self.show(ctx) if self.show is not None else ctx.get("ours", ctx["value"])
         return {
             "id": self.id,
@@ -530,8 +578,9 @@ class Spec:
             "reason": primes(reason),
             "evidence": self.evidence,
             "kind": kind,
-            "severity": severity(kind, self.consequence(ctx) if kind and self.consequence else None),
+            "severity": severity(kind, cons, self.notation),
             "basis": self.basis,
+            "severity_basis": severity_basis(kind, cons, self.notation),
         }
 
     def row(self) -> dict:
@@ -583,6 +632,12 @@ def math_text(x) -> str:
         x = x.tolist()
     text = primes(sp.sstr(x)).replace("**", "^")
     return re.sub(r"(?<=[\w)'])\*(?=[\w(])", " ", text)
+
+
+def _consequences() -> dict:
+    from .consequences import CONSEQUENCES
+
+    return CONSEQUENCES
 
 
 def _plain(x):

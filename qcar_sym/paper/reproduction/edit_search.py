@@ -17,7 +17,7 @@ import sympy as sp
 
 from qcar_sym.models.symbols import t
 
-__all__ = ["Found", "column_orders", "digit_deletions", "overdots", "search", "sign_flips"]
+__all__ = ["Found", "column_orders", "digit_deletions", "overdots", "search", "search_fewest", "sign_flips"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,32 @@ def search(cls: str, candidates: Iterable[tuple[str, object]], accept: Callable[
         if accept(edited):
             hits.append(what)
     return Found(cls, tried, tuple(hits))
+
+
+def search_fewest(cls: str, levels, accept: Callable[[object], bool]) -> Found:
+    """:func:`search` over candidates of 1, 2, ... edits, stopping at the first count with a hit.
+
+    Parameters
+    ----------
+    cls : str
+        The edit class.
+    levels : sequence of iterables
+        Candidates of one edit, of two edits, ...
+    accept : callable
+        ``accept(edited) -> bool``.
+
+    Examples
+    --------
+    >>> search_fewest("digit", [[("a", 1)], [("b", 2), ("c", 3)]], lambda x: x > 1)
+    Found(cls='digit', tried=3, hits=('b', 'c'))
+    """
+    tried = 0
+    for cands in levels:
+        found = search(cls, cands, accept)
+        tried += found.tried
+        if found.hits:
+            return Found(cls, tried, found.hits)
+    return Found(cls, tried, ())
 
 
 def _show(x) -> str:

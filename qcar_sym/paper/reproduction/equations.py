@@ -438,6 +438,7 @@ def specs() -> list[Spec]:
             ),
             f"{NB} sec. 1",
             checks="statements",
+            notation=True,
         ),
         Spec(
             "eq1-body",
@@ -674,10 +675,12 @@ def specs() -> list[Spec]:
             Zero(),
             "The expression is x1/x2.",
             lambda c: (
-                f"The expression is body over road (x1/xr, eq. 24's xr); x1/x2 is {math_text(c['x1_over_x2'])}."
+                f"The expression is body over road (x1/xr, eq. 24's xr); x1/x2 is {math_text(c['x1_over_x2'])}: "
+                "the label names the wrong ratio, the expression is right."
             ),
             f"{NB} sec. 8",
             checks="statements",
+            notation=True,
         ),
         Spec(
             "sec6-num",
