@@ -42,7 +42,12 @@ def _ctx() -> dict:
 
     q = paper_rms.paper_intensity()
     ga = O.ga(O.Problem(), **GA_SETTINGS)
+    seeds = {
+        k: ga if k == GA_SETTINGS["seed"] else O.ga(O.Problem(), **{**GA_SETTINGS, "seed": k})
+        for k in GA_SEEDS
+    }
     return dict(
+        ga_seeds=seeds,
         q=q,
         O=O,
         sqp_exact=O.sqp(O.Problem()),
@@ -55,6 +60,8 @@ def _ctx() -> dict:
 #: Our GA settings (the paper states none).
 GA_SETTINGS = {"seed": 1, "pop_size": 30, "n_gen": 40}
 _STATED = f"seed {GA_SETTINGS['seed']}, pop {GA_SETTINGS['pop_size']} x {GA_SETTINGS['n_gen']} gen stated"
+#: The fixed seeds over which the GA's spread is measured (deterministic: pymoo seeds its own draws).
+GA_SEEDS = tuple(range(1, 9))
 _NAMES = ("m1", "m2", "cs", "k1", "k2")
 
 
@@ -210,10 +217,61 @@ def _sqp(n):
     return f
 
 
-def _ga(n):
+def _ga(n, printed: str):
+    """The GA optimum of ``n`` over :data:`GA_SEEDS`: ``value`` is how far the printed number lies
+    outside the seeds' range (widened by half its last digit), as a fraction of the eq. 33 box."""
+
     def f():
+        from qcar_sym.paper import optimise as O
+
+        from . import half_unit
+
         c = _ctx()
-        return dict(value=c["ga"].x[n], ours=_f(c["ga"].x[n]))
+        xs = [r.x[n] for r in c["ga_seeds"].values()]
+        lo, hi = min(xs), max(xs)
+        p, hu = float(printed), half_unit(printed)
+        box = O.BOUNDS[n][1] - O.BOUNDS[n][0]
+        outside = max(lo - hu - p, p - hi - hu, 0.0)
+        return dict(value=outside / box, lo=lo, hi=hi, seed1=c["ga"].x[n], box=box, ours=_f(c["ga"].x[n]))
+
+    return f
+
+
+def _k1_ends(c: dict, p: float) -> str:
+    """k1 against the box with eq. 33's upper bound as the digit search of row eq33_k1 reads it."""
+    lo, hi = paper_rms.EQ33_BOUNDS["k1"]
+    found = _digit_bound_search({}, hi, paper_rms.TAB3)
+    if len(found.hits) != 1:
+        return ""
+    new = float(found.hits[0].split(" -> ")[1])
+    span = new - float(lo)
+    return (
+        f"; with the upper bound read as {new:g} (row eq33_k1) the paper's k1 is {100 * (new - p) / span:.2g} % of "
+        f"that range below the upper bound and every seed of ours within {100 * (c['hi'] - float(lo)) / span:.2g} % "
+        "of the lower one: the two GAs end at opposite ends of the k1 range"
+    )
+
+
+def _ga_reason(n: str, p: str):
+    def f(c) -> str:
+        where = (
+            "inside it: at the precision the run supports the printed value is reproduced"
+            if c["value"] == 0
+            else f"{100 * c['value']:.2g} % of the box outside it"
+        )
+        text = (
+            f"Ours {c['seed1']:.6g} ({_STATED}); over seeds {GA_SEEDS[0]}-{GA_SEEDS[-1]} the optimum spans "
+            f"{c['lo']:.6g} .. {c['hi']:.6g} ({100 * (c['hi'] - c['lo']) / c['box']:.2g} % of the eq. 33 range), the "
+            f"printed {float(p):.6g} lies {where}; ours {_bound_text(n, c['lo'])} .. {_bound_text(n, c['hi'])}, the "
+            f"paper's {_bound_text(n, float(p))}"
+        )
+        sides = {_bound_text(n, x).split(" the ")[-1] for x in (c["lo"], c["hi"])}
+        paper_side = _bound_text(n, float(p)).split(" the ")[-1]
+        if paper_side not in sides:
+            text += ": the paper's GA sits at the opposite end of the box from every seed of ours"
+        if n == "k1":
+            text += _k1_ends(c, float(p))
+        return text + "."
 
     return f
 
@@ -727,14 +785,10 @@ def specs() -> list[Spec]:
                 "sec. 11, Tab. 3",
                 f"GA optimum {n}",
                 p,
-                _ga(n),
-                Rounds(p),
-                lambda c, p=p: f"Ours {c['value']:.6g} ({_STATED}) rounds to the printed {p}.",
-                lambda c, p=p, n=n: (
-                    f"Ours {c['value']:.6g} ({_STATED}), {100 * abs(c['value'] / float(p) - 1):.2f} % "
-                    f"from the printed {float(p):.6g}; a GA optimum is not reproducible to printed digits; ours "
-                    f"{_bound_text(n, c['value'])}, the paper's {_bound_text(n, float(p))}."
-                ),
+                _ga(n, p),
+                AtMost(0.0),
+                _ga_reason(n, p),
+                _ga_reason(n, p),
                 f"{NB07} section 5",
                 on_fail=NOT_REPRODUCIBLE,
             )
