@@ -295,18 +295,34 @@ def test_radical_formula_agreeing_numerically_is_not_proven_exit_3(capsys):
     assert code == 3 and "NOT proven" in out
 
 
-def test_half_car_transfer_function_is_decided_exactly(monkeypatch):
+def test_half_car_transfer_function_is_decided_exactly():
     from qcar_sym.check.engine import get_model
     from qcar_sym.formula import parser
 
     half = get_model("half")
     num, den = sp.fraction(quantities(half)["zs/zrf"].reference())
-    monkeypatch.setattr(parser, "MAX_LENGTH", 20000)  # the expanded form is 6.8 kB
-    text = f"({sp.sstr(num)})/({sp.sstr(den)})"
+    text = f"({sp.sstr(num)})/({sp.sstr(den)})"  # 6.8 kB: within MAX_LENGTH, no patch needed
+    assert len(text) <= parser.MAX_LENGTH
     r = check("zs/zrf", text, half)
     assert r["equal"] is True and r["proof"] == "exact" and r["error_bound"] < 1e-200
     r = check("zs/zrf", f"({text})*(1 + 10**-13)", half)
     assert r["equal"] is False and r["proof"] == "exact" and r["constant_factor"] == 1.0000000000001
+
+
+def test_every_half_car_quantity_can_be_typed_on_the_command_line(capsys):
+    """The length limit admits each half-car reference in expanded form; the CLI decides the longest exactly."""
+    from qcar_sym.check.engine import get_model
+    from qcar_sym.formula import parser
+
+    half = quantities(get_model("half"))
+    lengths = {k: len(sp.sstr(q.reference())) for k, q in half.items()}
+    assert max(lengths.values()) <= parser.MAX_LENGTH < 131072  # one argv string on Linux
+    key = max(lengths, key=lengths.get)
+    code, out, _ = error_of(
+        ["check", "--json", "--model", "half", "--against", key, sp.sstr(half[key].reference())], capsys
+    )
+    r = json.loads(out)
+    assert code == 0 and r["equal"] is True and r["proof"] == "exact"
 
 
 def test_g_is_a_name_where_a_tyre_load_ratio_needs_it():
@@ -426,7 +442,7 @@ def _assert_bad(code, out, err, message):
         ("k1**100", "exponent 100 is too large"),
         ("((k1**30)**30)**30", "nested exponents multiply"),
         ("k1**m1", "an exponent must be a constant number"),
-        ("m1 + " * 500 + "m1", "formula too long"),
+        ("m1 + " * 5000 + "m1", "formula too long"),  # 25002 characters > MAX_LENGTH
         ("-" * 150 + "m1", "nested too deeply"),
         ("k1^2", "write ** (e.g. s**2"),
         ("m1*zk_dd = fa", "lhs - rhs"),

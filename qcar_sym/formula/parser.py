@@ -48,8 +48,12 @@ __all__ = [
     "parse",
 ]
 
-#: Longest accepted formula (characters).
-MAX_LENGTH = 2000
+#: Longest accepted formula (characters). 20000 admits every half-car quantity of ``check`` typed in
+#: expanded form (the longest, tyre_load_ratio_front/zrf, is 15302 characters; zs/zrf 6767), far below
+#: one command-line argument (128 KiB on Linux). Measured (2-core machine): parsing that 15302-character
+#: formula takes about 1.8 s with a 4.5 MB peak (tracemalloc); 20000-character hostile sums parse in
+#: under 1.5 s and 6.4 MB or are refused as too complex; nothing of this length reaches 10 MB.
+MAX_LENGTH = 20000
 #: Deepest accepted nesting of the syntax tree.
 MAX_DEPTH = 100
 #: Most digits of an integer literal.
