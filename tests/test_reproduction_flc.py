@@ -27,7 +27,7 @@ def bump(duration):
     return t, np.where((x >= 0) & (x <= 2.0), 0.05 * np.sin(np.pi * x / 2.0), 0.0)
 
 
-def closed_loop(car, flc, duration=10.0):
+def closed_loop(car, flc, duration=10.0, tyre=False):
     """Body acceleration and force: own exact discretisation (ZOH force, FOH road) and loop."""
     A, bf, bz = hand.plant(car.as_dict())
     h = 1 / FS
@@ -41,13 +41,13 @@ def closed_loop(car, flc, duration=10.0):
     _, zr = bump(duration)
     slope = np.append(np.diff(zr) * FS, 0.0)
     x = np.zeros(4)
-    acc, fa = np.empty(zr.size), np.empty(zr.size)
+    acc, fa, ft = np.empty(zr.size), np.empty(zr.size), np.empty(zr.size)
     for k in range(zr.size):
         a_susp = A[2] @ x  # acceleration from the suspension forces (the FLC's input)
         f = 0.0 if flc is None else float(flc(a_susp, x[2], x[2] - x[3]))
-        acc[k], fa[k] = a_susp + bf[2] * f, f
+        acc[k], fa[k], ft[k] = a_susp + bf[2] * f, f, car.k2 * (zr[k] - x[1])  # dynamic tyre force
         x = Phi @ x + Gf * f + Gz * zr[k] + Gs * slope[k]
-    return acc, fa
+    return (acc, fa, ft) if tyre else (acc, fa)
 
 
 def test_rows_schema():
@@ -105,3 +105,20 @@ def test_passive_reference_by_lsim():
     acc_p, _ = closed_loop(car, None)
     assert np.sqrt(np.mean(acc_p**2)) == pytest.approx(np.sqrt(np.mean(y**2)), rel=1e-6)
     assert np.abs(acc_p).max() == pytest.approx(np.abs(y).max(), rel=1e-6)
+
+
+def test_road_holding_reason_scans_the_scalings_by_an_independent_loop():
+    """The tyre-force verdict follows the (unprinted) scalings: halving the deflection-velocity input gain
+    of MATLAB's default family, run by the independent loop here, lowers the tyre-force RMS below passive."""
+    car = QuarterCar.paper()
+    w = R.matlab_default_width()
+    _, _, tyre_p = closed_loop(car, None, tyre=True)
+    _, _, tyre_f = closed_loop(car, FuzzyController(input_width=w, input_gains=(1.0, 1.0, 0.5)), tyre=True)
+    mine = 100 * (np.sqrt(np.mean(tyre_f**2)) / np.sqrt(np.mean(tyre_p**2)) - 1)
+    got = R.variant_study("deflection-velocity gain 0.5")["windows"][max(R.WINDOWS)]["tyre_rms_change"]
+    assert got == pytest.approx(mine, abs=0.1)
+    row = next(s for s in R.specs() if s.id == "sec13-flc-road-holding").row()
+    assert (
+        "deflection-velocity gain 0.5: body acc" in row["reason"]
+        and f"tyre force {got:+.1f} %" in row["reason"]
+    )

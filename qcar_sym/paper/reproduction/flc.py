@@ -53,8 +53,30 @@ def _passive_bump(duration: float):
     return simulate_model_road(Vehicle.default("quarter"), "bump", "passive", duration=duration, fs=FS)
 
 
+#: One-at-a-time variants of MATLAB's default family (the paper prints no scaling or output shape either).
+VARIANTS = {
+    "output half-base 0.5": {"output_width": 0.5},
+    "acceleration gain 0.5": {"input_gains": (0.5, 1.0, 1.0)},
+    "deflection-velocity gain 0.5": {"input_gains": (1.0, 1.0, 0.5)},
+    "output gain 0.5": {"output_gain": 0.5},
+}
+
+
 @cache
-def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
+def variant_study(label: str) -> dict:
+    """Body-acceleration and tyre-force RMS change [%] vs passive over the longest window, for MATLAB's
+    default input shapes with one :data:`VARIANTS` change.
+
+    Parameters
+    ----------
+    label : str
+        A key of :data:`VARIANTS`.
+    """
+    return bump_study(matlab_default_width(), max(WINDOWS), tuple(sorted(VARIANTS[label].items())))
+
+
+@cache
+def bump_study(width: float, duration: float = max(WINDOWS), options: tuple = ()) -> dict:
     """Passive vs FLC (``input_width=width``) on the bump: RMS/peak per window, limit cycle, tyre load.
 
     Parameters
@@ -63,6 +85,8 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
         Input triangle half-base in peak spacings.
     duration : float
         Run length [s].
+    options : tuple of (str, value)
+        Further ``FuzzyController`` arguments (none: the family as named).
     """
     from qcar_sym.control.baselines import Fuzzy
     from qcar_sym.control.flc import FuzzyController
@@ -72,7 +96,9 @@ def bump_study(width: float, duration: float = max(WINDOWS)) -> dict:
 
     car = Vehicle.default("quarter")
     p = _passive_bump(duration)
-    f = simulate_model_road(car, "bump", Fuzzy(FuzzyController(input_width=width)), duration=duration, fs=FS)
+    f = simulate_model_road(
+        car, "bump", Fuzzy(FuzzyController(input_width=width, **dict(options))), duration=duration, fs=FS
+    )
     out = {"width": width, "windows": {}}
     for T in WINDOWS:
         n = int(round(T * FS))
@@ -250,11 +276,26 @@ def _road_holding_reason(c, verdict: str) -> str:
     worse = [
         n for n, st in c["studies"].items() if max(w["tyre_rms_change"] for w in st["windows"].values()) > 0
     ]
+    T = max(WINDOWS)
+    var = {k: variant_study(k)["windows"][T] for k in VARIANTS}
+    tyre = [
+        v["tyre_rms_change"] for k, v in var.items() if VARIANTS[k].keys() & {"input_gains", "output_gain"}
+    ]
+    scan = "; ".join(
+        f"{k}: body acc {v['rms_change']:+.1f} %, tyre force {v['tyre_rms_change']:+.1f} %"
+        for k, v in var.items()
+    )
     return (
         "Conditional on the membership family, which the paper does not print (RMS change vs passive on the "
         f"bump): {'; '.join(parts)}. Read with MATLAB's default shapes road holding {verdict}; the tyre force "
         f"rises in {len(worse)} of {len(c['studies'])} families tried ({', '.join(worse) or 'none'}), so where it "
-        "does, comfort is bought with road holding, which the paper does not show."
+        "does, comfort is bought with road holding, which the paper does not show. Why another Mamdani controller "
+        "with the same input half-base and 9 output sets can report a lower tyre force: one change at a time to "
+        f"MATLAB's default family ({T:g} s): {scan}. The output shape moves the tyre force by "
+        f"{abs(var['output half-base 0.5']['tyre_rms_change'] - c['studies']['MATLAB default']['windows'][T]['tyre_rms_change']):.1f} "
+        f"points, the input and output scalings (which the paper does not print either) move it from "
+        f"{min(tyre):+.1f} % to {max(tyre):+.1f} %: its sign follows the scaling, not the membership family or the "
+        "window."
     )
 
 
@@ -365,10 +406,12 @@ def specs() -> list[Spec]:
 
 __all__ = [
     "MATLAB_DEFAULT_MF",
+    "VARIANTS",
     "WINDOWS",
     "bump_study",
     "fig19_numbers",
     "matlab_default_width",
     "specs",
+    "variant_study",
     "widths",
 ]
