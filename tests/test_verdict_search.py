@@ -180,3 +180,16 @@ def test_no_python_syntax_in_row_text(rows):
         for k in ("paper", "ours", "reason"):
             text = str(r[k])
             assert "**" not in text and "Derivative(" not in text, (r["id"], k)
+
+
+def test_eq10_severity_reruns_the_almost_same_verdict(rows):
+    """By hand: |p| of Tab. 2's poles against eig(K, M)'s frequencies, the 5 % reading of 'almost the same'."""
+    wn = np.array([abs(-3.8842 + 5.5424j), abs(-24.3582 + 73.2172j)])
+    w_km = np.sqrt(
+        np.sort(np.linalg.eigvals(np.linalg.solve(np.diag([M1, M2]), [[K1, -K1], [-K1, K1 + K2]])).real)
+    )
+    d = 100 * np.max(np.abs(wn / w_km - 1))
+    for rid in ("eq10-zeta1", "eq10-zeta2", "eq10-wd1", "eq10-wd2"):
+        r = rows[rid]
+        assert r["severity_basis"] == "computed" and r["severity"] == ("minor" if d <= 5 else "major"), rid
+        assert f"within {d:.1f} %" in r["reason"], rid

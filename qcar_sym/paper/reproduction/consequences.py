@@ -112,10 +112,30 @@ def _numerator_fix(ctx) -> tuple[str, str]:
     )
 
 
+def _zeta_route(ctx) -> tuple[str, str]:
+    """eq. 10-12 with zeta = -Re(p)/|p|: does 'almost the same' (eig(K, M) vs the pole route) change?"""
+    from .analysis import ALMOST_SAME_PCT
+
+    poles = np.array(paper.TAB2_POLES)[[2, 0]]  # mode 1 (slow), mode 2
+    w_eig = np.array(paper.SEC3_NATURAL_FREQUENCIES, dtype=float)
+    wn = np.abs(poles)  # -Re(p)/zeta with zeta = -Re(p)/|p|
+    d = float(100 * np.max(np.abs(wn / w_eig - 1)))
+    ok = d <= ALMOST_SAME_PCT
+    return ("minor" if ok else "major"), (
+        f"with zeta = -Re(p)/|p| eq. 12 gives wn = |p| = {wn[0]:.4f}, {wn[1]:.4f} rad/s, within {d:.1f} % of "
+        f"eig(K, M)'s {w_eig[0]:g}, {w_eig[1]:g}: 'almost the same' ({ALMOST_SAME_PCT:g} %) "
+        f"{'keeps' if ok else 'changes'} its verdict."
+    )
+
+
 #: row id -> ctx -> (severity, text): the consequence of correcting the row, run.
 CONSEQUENCES = {
     "eq1-body": _eq1_body,
     "eq15-wn2": _sdof_verdict,
+    "eq10-zeta1": _zeta_route,
+    "eq10-zeta2": _zeta_route,
+    "eq10-wd1": _zeta_route,
+    "eq10-wd2": _zeta_route,
     "sec4-eq19-sign": _lyapunov_verdict,
     "sec4-Q-vacuity": _lyapunov_verdict,
     "sec4-Q-listing": _lyapunov_verdict,

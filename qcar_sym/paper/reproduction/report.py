@@ -156,6 +156,8 @@ def table_markdown(rows) -> str:
         f"- by kind: {count('kind')}",
         f"- by severity: {count('severity')}",
         f"- by basis: {count('basis')}",
+        f"- severity by: {count('severity_basis')} (computed: the corrected statement was run; rule: "
+        "typesetting and notation; default: nothing re-run)",
     ]
     out += ["", TOLERANCE_NOTE]
     cols = [f for f in FIELDS if f != "where"]
