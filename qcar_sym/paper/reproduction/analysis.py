@@ -15,6 +15,7 @@ from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
 from . import AtMost, Near, Rounds, Same, Spec, half_unit, within_printed
+from .consequences import ALMOST_SAME_PCT as _ALMOST_SAME_PCT
 from .edit_search import Found, search, sign_flips
 from .equations import listing_rows, matrix_search, token_edit_classes
 
@@ -27,8 +28,8 @@ NB5 = "05-parametric-sensitivity.ipynb"
 NB10 = "10-paper-errata.ipynb"
 E = paper.EQ10_17
 TWO_PI = 2 * np.pi
-#: Our reading of "almost the same" (sec. 3 and 13): within this many per cent.
-ALMOST_SAME_PCT = 5.0
+#: Our reading of "almost the same" (sec. 3 and 13), defined with the consequences that re-run it.
+ALMOST_SAME_PCT = _ALMOST_SAME_PCT
 
 
 def _c(z) -> str:

@@ -19,7 +19,10 @@ from qcar_sym.models.symbols import signal, sym, t
 from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
-__all__ = ["CONSEQUENCES", "poles_of_printed_eq1"]
+__all__ = ["ALMOST_SAME_PCT", "CONSEQUENCES", "poles_of_printed_eq1"]
+
+#: Our reading of "almost the same" (sec. 3 and 13): within this many per cent.
+ALMOST_SAME_PCT = 5.0
 
 
 def _tab1() -> dict:
@@ -61,8 +64,6 @@ def _eq1_body(ctx) -> tuple[str, str]:
 
 
 def _sdof_verdict(ctx) -> tuple[str, str]:
-    from .analysis import ALMOST_SAME_PCT
-
     w_eig = float(paper.SEC3_NATURAL_FREQUENCIES[1])
     printed = float(paper.EQ10_17["eq15_wn2"])
     num, den = (float(x) for x in paper.EQ10_17["eq15_wn2_evaluated"])
@@ -114,8 +115,6 @@ def _numerator_fix(ctx) -> tuple[str, str]:
 
 def _zeta_route(ctx) -> tuple[str, str]:
     """eq. 10-12 with zeta = -Re(p)/|p|: does 'almost the same' (eig(K, M) vs the pole route) change?"""
-    from .analysis import ALMOST_SAME_PCT
-
     poles = np.array(paper.TAB2_POLES)[[2, 0]]  # mode 1 (slow), mode 2
     w_eig = np.array(paper.SEC3_NATURAL_FREQUENCIES, dtype=float)
     wn = np.abs(poles)  # -Re(p)/zeta with zeta = -Re(p)/|p|

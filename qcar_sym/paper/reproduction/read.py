@@ -228,7 +228,7 @@ def _edits(c):
     return c["found"].edits() if isinstance(c.get("found"), Found) else []
 
 
-def specs() -> list[Spec]:
+def _equation_specs() -> list[Spec]:
     return [
         Spec(
             "eq20-zp",
@@ -275,6 +275,11 @@ def specs() -> list[Spec]:
             checks="formula",
             edits=_edits,
         ),
+    ]
+
+
+def _listing_specs() -> list[Spec]:
+    return [
         Spec(
             "sec3-k-listing",
             "sec. 3",
@@ -318,6 +323,11 @@ def specs() -> list[Spec]:
             f"{NB03} sec. 6",
             checks="listing",
         ),
+    ]
+
+
+def _statement_specs() -> list[Spec]:
+    return [
         Spec(
             "sec10-z2-label",
             "sec. 10, eq. 29",
@@ -366,6 +376,11 @@ def specs() -> list[Spec]:
             checks="statements",
         ),
     ]
+
+
+def specs() -> list[Spec]:
+    """The rows of the read, in paper order within each group."""
+    return [*_equation_specs(), *_listing_specs(), *_statement_specs()]
 
 
 __all__ = ["blank_edits", "matlab_elements", "matlab_matrix", "specs"]
