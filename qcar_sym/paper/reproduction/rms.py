@@ -11,7 +11,20 @@ import sympy as sp
 from qcar_sym.paper import printed_rms as paper_rms
 from qcar_sym.road.psd import N0 as _N0
 
-from . import GIVEN, NOT_REPRODUCIBLE, Above, AtMost, Near, NonZero, Rounds, Same, Spec, Zero, as_printed
+from . import (
+    GIVEN,
+    NOT_REPRODUCIBLE,
+    Above,
+    AtMost,
+    Near,
+    NonZero,
+    Rounds,
+    Same,
+    Spec,
+    Zero,
+    as_printed,
+    math_text,
+)
 
 ORDER = 40
 
@@ -29,7 +42,12 @@ def _ctx() -> dict:
 
     q = paper_rms.paper_intensity()
     ga = O.ga(O.Problem(), **GA_SETTINGS)
+    seeds = {
+        k: ga if k == GA_SETTINGS["seed"] else O.ga(O.Problem(), **{**GA_SETTINGS, "seed": k})
+        for k in GA_SEEDS
+    }
     return dict(
+        ga_seeds=seeds,
         q=q,
         O=O,
         sqp_exact=O.sqp(O.Problem()),
@@ -42,6 +60,8 @@ def _ctx() -> dict:
 #: Our GA settings (the paper states none).
 GA_SETTINGS = {"seed": 1, "pop_size": 30, "n_gen": 40}
 _STATED = f"seed {GA_SETTINGS['seed']}, pop {GA_SETTINGS['pop_size']} x {GA_SETTINGS['n_gen']} gen stated"
+#: The fixed seeds over which the GA's spread is measured (deterministic: pymoo seeds its own draws).
+GA_SEEDS = tuple(range(1, 9))
 _NAMES = ("m1", "m2", "cs", "k1", "k2")
 
 
@@ -86,7 +106,10 @@ def _formula(name, eq):
 
     def f():
         diff = sp.simplify(paper_rms.bracket(eq) - exact_bracket(name))
-        return dict(value=diff, ours=f"pi R V [{exact_bracket(name)}]" + (" (and / g^2)" if eq == 31 else ""))
+        return dict(
+            value=diff,
+            ours=f"pi R V [{math_text(exact_bracket(name))}]" + (" (and / g^2)" if eq == 31 else ""),
+        )
 
     return f
 
@@ -113,11 +136,23 @@ def _limit_b():
 
 
 def _digit_bound_edit(c: dict, hi, tab3) -> list[tuple[str, str]]:
-    """The digit edit of a printed upper bound: dropping one digit (``hi / 10``) brings the bound
-    ratio within :data:`BOUND_RATIO_LIMIT` and Tab. 3's SQP and GA values round to it."""
-    new = float(hi) / 10
-    at = all(abs(float(tab3[m]["k1"]) - new) <= 0.5 for m in ("sqp", "ga"))
-    return [("digit", f"{hi} -> {new:g}")] if at and c["value"] / 10 <= BOUND_RATIO_LIMIT else []
+    """The digit edits of a printed upper bound found by search: every one-digit deletion of ``hi``
+    that keeps the bound above the lower one, brings the range ratio within :data:`BOUND_RATIO_LIMIT`
+    and makes Tab. 3's SQP and GA values round to it (they sit on the bound)."""
+    return _digit_bound_search(c, hi, tab3).edits()
+
+
+def _digit_bound_search(c: dict, hi, tab3):
+    from .edit_search import digit_deletions, search
+
+    lo = float(paper_rms.EQ33_BOUNDS["k1"][0])
+
+    def accept(new: str) -> bool:
+        v = float(new)
+        on_bound = all(abs(float(tab3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
+        return lo < v and v / lo <= BOUND_RATIO_LIMIT and on_bound
+
+    return search("digit", digit_deletions(str(hi)), accept)
 
 
 def _bounds(n):
@@ -182,10 +217,61 @@ def _sqp(n):
     return f
 
 
-def _ga(n):
+def _ga(n, printed: str):
+    """The GA optimum of ``n`` over :data:`GA_SEEDS`: ``value`` is how far the printed number lies
+    outside the seeds' range (widened by half its last digit), as a fraction of the eq. 33 box."""
+
     def f():
+        from qcar_sym.paper import optimise as O
+
+        from . import half_unit
+
         c = _ctx()
-        return dict(value=c["ga"].x[n], ours=_f(c["ga"].x[n]))
+        xs = [r.x[n] for r in c["ga_seeds"].values()]
+        lo, hi = min(xs), max(xs)
+        p, hu = float(printed), half_unit(printed)
+        box = O.BOUNDS[n][1] - O.BOUNDS[n][0]
+        outside = max(lo - hu - p, p - hi - hu, 0.0)
+        return dict(value=outside / box, lo=lo, hi=hi, seed1=c["ga"].x[n], box=box, ours=_f(c["ga"].x[n]))
+
+    return f
+
+
+def _k1_ends(c: dict, p: float) -> str:
+    """k1 against the box with eq. 33's upper bound as the digit search of row eq33_k1 reads it."""
+    lo, hi = paper_rms.EQ33_BOUNDS["k1"]
+    found = _digit_bound_search({}, hi, paper_rms.TAB3)
+    if len(found.hits) != 1:
+        return ""
+    new = float(found.hits[0].split(" -> ")[1])
+    span = new - float(lo)
+    return (
+        f"; with the upper bound read as {new:g} (row eq33_k1) the paper's k1 is {100 * (new - p) / span:.2g} % of "
+        f"that range below the upper bound and every seed of ours within {100 * (c['hi'] - float(lo)) / span:.2g} % "
+        "of the lower one: the two GAs end at opposite ends of the k1 range"
+    )
+
+
+def _ga_reason(n: str, p: str):
+    def f(c) -> str:
+        where = (
+            "inside it: at the precision the run supports the printed value is reproduced"
+            if c["value"] == 0
+            else f"{100 * c['value']:.2g} % of the box outside it"
+        )
+        text = (
+            f"Ours {c['seed1']:.6g} ({_STATED}); over seeds {GA_SEEDS[0]}-{GA_SEEDS[-1]} the optimum spans "
+            f"{c['lo']:.6g} .. {c['hi']:.6g} ({100 * (c['hi'] - c['lo']) / c['box']:.2g} % of the eq. 33 range), the "
+            f"printed {float(p):.6g} lies {where}; ours {_bound_text(n, c['lo'])} .. {_bound_text(n, c['hi'])}, the "
+            f"paper's {_bound_text(n, float(p))}"
+        )
+        sides = {_bound_text(n, x).split(" the ")[-1] for x in (c["lo"], c["hi"])}
+        paper_side = _bound_text(n, float(p)).split(" the ")[-1]
+        if paper_side not in sides:
+            text += ": the paper's GA sits at the opposite end of the box from every seed of ours"
+        if n == "k1":
+            text += _k1_ends(c, float(p))
+        return text + "."
 
     return f
 
@@ -545,7 +631,7 @@ def specs() -> list[Spec]:
                 f"eq{eq}",
                 f"sec. 10, eq. {eq}",
                 f"RMS {name} formula",
-                f"pi R V [{paper_rms.bracket(eq)}]",
+                f"pi R V [{math_text(paper_rms.bracket(eq))}]",
                 _formula(name, eq),
                 Zero(),
                 "Equal to the exact variance.",
@@ -623,8 +709,9 @@ def specs() -> list[Spec]:
                     lambda c, hi=hi: (
                         f"As printed in our copy the upper bound {hi} is {c['value']:.1f} x the lower one "
                         f"(the others at most {c['others']:.2f} x); Tab. 3's SQP k1 = {tab3['sqp']['k1']} and GA k1 = "
-                        f"{float(tab3['ga']['k1']):.1f} sit at {float(hi) / 10:g}, which supports an upper bound of "
-                        f"{float(hi) / 10:g} (a digit too many)."
+                        f"{float(tab3['ga']['k1']):.1f} sit on a bound; deleting one digit of {hi}, "
+                        f"{_digit_bound_search(c, hi, tab3).text()} (above the lower bound, a range ratio at most "
+                        f"{BOUND_RATIO_LIMIT:g} and Tab. 3's k1 on it): a digit too many."
                     ),
                     f"{NB07} section 1",
                     checks="formula",
@@ -698,14 +785,10 @@ def specs() -> list[Spec]:
                 "sec. 11, Tab. 3",
                 f"GA optimum {n}",
                 p,
-                _ga(n),
-                Rounds(p),
-                lambda c, p=p: f"Ours {c['value']:.6g} ({_STATED}) rounds to the printed {p}.",
-                lambda c, p=p, n=n: (
-                    f"Ours {c['value']:.6g} ({_STATED}), {100 * abs(c['value'] / float(p) - 1):.2f} % "
-                    f"from the printed {float(p):.6g}; a GA optimum is not reproducible to printed digits; ours "
-                    f"{_bound_text(n, c['value'])}, the paper's {_bound_text(n, float(p))}."
-                ),
+                _ga(n, p),
+                AtMost(0.0),
+                _ga_reason(n, p),
+                _ga_reason(n, p),
                 f"{NB07} section 5",
                 on_fail=NOT_REPRODUCIBLE,
             )
@@ -882,14 +965,22 @@ def _formula_reason(name: str, eq: int):
         from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
         terms = compare(name)
-        pap = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "paper" and not t["in_other"]]
-        ex = [f"{t['term']} [{t['dimension']}]" for t in terms if t["side"] == "exact" and not t["in_other"]]
+        pap = [
+            f"{math_text(t['term'])} [{t['dimension']}]"
+            for t in terms
+            if t["side"] == "paper" and not t["in_other"]
+        ]
+        ex = [
+            f"{math_text(t['term'])} [{t['dimension']}]"
+            for t in terms
+            if t["side"] == "exact" and not t["in_other"]
+        ]
         text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
         if EQUATION[name] != eq:
             raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
         ratio = printed_over_exact(name)
         if not any(isinstance(sp.expand(part), sp.Add) for part in sp.fraction(ratio)):
-            text += f" (printed / exact = {ratio})"
+            text += f" (printed / exact = {math_text(ratio)})"
         if name == "tyre_load_ratio":
             # pi R V [bracket]: the intensity q = pi R V (R in m) is in m^2/s
             var = format_dimension(plus(dimension(exact_bracket(name)), dim(*DIMENSIONS["q"])))
