@@ -214,7 +214,8 @@ def test_row06_analyse_text_prints_the_rms_it_was_asked_for(capsys):
     assert code == 0
     code, js, _ = error_of(["analyse", "--json", "--road", "iso8608:C", "--speed", "20"], capsys)
     acc = json.loads(js)["rms"]["exact"]["body_acc_m_s2"]
-    assert f"body_acc_m_s2 {acc:.6g}" in out
+    row = next(line.split() for line in out.splitlines() if line.split()[:1] == ["body_acc_m_s2"])
+    assert row[1] == f"{acc:.6g}"  # the exact column of the RMS table
 
 
 # --- row 7: an empty parameter-file name ---------------------------------------------------

@@ -18,7 +18,7 @@ from .lti import linear_model
 from .road_rms import rms as road_rms
 from .stability import verdict
 
-__all__ = ["analyse_model", "format_polynomial", "parameter_table", "report_text"]
+__all__ = ["analyse_model", "format_polynomial", "parameter_table", "report_text", "summary_text"]
 
 
 def _json_key(name: str, unit: str) -> str:
@@ -164,6 +164,135 @@ def format_polynomial(coeffs, var: str = "s") -> str:
     return text
 
 
+def _parameter_lines(m, values: dict, report: bool) -> list[str]:
+    """The parameter table: name, meaning, value, unit.  ``report``: the columns of ``report``
+    (unset optional effects left out); else columns fitted and ``(default x)`` where changed."""
+    wn, wm = (
+        (3, 32)
+        if report
+        else (max(len(p.name) for p in m.parameters), max(len(p.meaning) for p in m.parameters))
+    )
+    lines = []
+    for p in m.parameters:
+        value = values[p.name]
+        if report and p.default == 0 and value == 0:
+            continue
+        note = f"  (default {p.default:.6g})" if not report and value != p.default else ""
+        lines.append(f"  {p.name:<{wn}} {p.meaning:<{wm}} {value:>12.6g} {p.unit}{note}")
+    return lines
+
+
+def _frequency_lines(w) -> list[str]:
+    return ["Undamped natural frequencies eig(K, M):"] + [
+        f"  w{i + 1} = {wi:.4f} rad/s  ({wi / 6.283185307179586:.4f} Hz)" for i, wi in enumerate(w)
+    ]
+
+
+def _pole_lines(poles) -> list[str]:
+    return ["Poles (eigenvalues of A):"] + [f"  {p.real:+.4f} {p.imag:+.4f}j rad/s" for p in poles]
+
+
+def _tf_lines(m, tfs: dict) -> list[str]:
+    """Road inputs first, then actuators; one shared denominator D(s) printed once.  More than
+    16 functions: those from the road inputs to the observed coordinates, the rest named."""
+    inputs = (*(i for i in m.input_names if i not in m.actuator_names), *m.actuator_names)
+    keys = [f"{o}/{i}" for i in inputs for o in m.coordinate_names]
+    if len(keys) > 16:
+        keys = [f"{o}/{i}" for i in inputs if i not in m.actuator_names for o in m.observe_from]
+    dens = {tuple(tfs[k]["den"]) for k in keys}
+    lines = ["Transfer functions (descending powers of s):"]
+    if len(dens) == 1:
+        lines[0] = "Transfer functions N(s) / D(s) (descending powers of s):"
+        lines.append(f"  D(s) = {format_polynomial(tfs[keys[0]]['den'])}")
+    for k in keys:
+        num = format_polynomial(tfs[k]["num"])
+        lines.append(
+            f"  {k}: N(s) = {num}"
+            if len(dens) == 1
+            else f"  {k}: ({num}) / ({format_polynomial(tfs[k]['den'])})"
+        )
+    if len(keys) < len(tfs):
+        lines.append(
+            f"  the other {len(tfs) - len(keys)} (every coordinate from every input): --json, key transfer_functions"
+        )
+    return lines
+
+
+def _property_lines(out: dict) -> list[str]:
+    stable = out["asymptotically_stable"]
+    stable = f"undecided ({out['asymptotically_stable_reason']})" if stable is None else stable
+    c, o = out["controllability"], out["observability"]
+    return [
+        f"asymptotically stable: {stable}",
+        f"controllable from {c['input']}: {out['controllable']} (rank {c['rank']} of {c['states']})",
+        f"observable from {o['output']}: {out['observable']} (rank {o['rank']} of {o['states']})",
+    ]
+
+
+def _road_text(m, out: dict) -> str:
+    """``" (R = 6.5e-06 m, V = 40 m/s: q = 0.0008168 m^2/s)"``: the road of ``out["road"]``."""
+    road, tracks = out.get("road"), len({r.track for r in m.roads}) > 1
+    parts = [] if road is None else [f"V = {road['speed_m_s']:g} m/s: q = {road['q_m2_s']:.4g} m^2/s"]
+    if road is not None:
+        r = road["road_coefficient_m"]
+        parts[0] = (f"R = {r:g} m, " if r is not None else f"{road['road']}, ") + parts[0]
+    parts += [f"tracks {out['rms']['tracks']}"] if tracks else []
+    return f" ({', '.join(parts)})" if parts else ""
+
+
+def _rms_lines(m, out: dict) -> list[str]:
+    rms = out["rms"]
+    if rms is None:
+        why = "the car is not asymptotically stable" if out["asymptotically_stable"] is False else ""
+        why = why or ("asymptotic stability undecided" if out["asymptotically_stable"] is None else "no road")
+        return [f"Stationary RMS on a random road: none ({why})"]
+    paper = {k: v for k, v in (rms.get("paper") or {}).items() if v is not None}
+    lines = [f"Stationary RMS on the random road{_road_text(m, out)}:"]
+    lines.append(f"  {'output':<28} {'exact':<12}" + (" printed eq. 29-31 (paper)" if paper else ""))
+    for k, v in rms["exact"].items():
+        text = f"{v:<12.6g}" if v is not None else "infinite: " + rms["infinite"][k]
+        lines.append(f"  {k:<28} {text}" + (f" {paper[k]:.6g}" if k in paper else ""))
+    return [line.rstrip() for line in lines]
+
+
+def summary_text(out: dict) -> str:
+    """The text of one analysis (``analyse``, with or without ``--model``), any model.
+
+    ``out`` is :func:`analyse_model`'s dict (the CLI adds ``road`` and, for the paper's
+    car, ``rms.paper``): parameter table, undamped natural frequencies [rad/s, Hz],
+    damping ratio per mode, poles, stability, controllability and observability, transfer
+    functions (descending powers of s) and the stationary RMS on the random road.
+
+    Parameters
+    ----------
+    out : dict
+        The analysis object of :func:`analyse_model` (as printed by ``analyse --json``).
+
+    Examples
+    --------
+    >>> from qcar_sym.analysis.model_summary import analyse_model, summary_text
+    >>> from qcar_sym.models.vehicle import Vehicle
+    >>> print(summary_text(analyse_model(Vehicle.default("quarter"))).splitlines()[10])
+      w1 = 6.5612 rad/s  (1.0442 Hz)
+    """
+    m = get_model(out["model"])
+    damping = zip(out["damping_ratios"], out["damped_frequencies_rad_s"], strict=True)
+    poles = [complex(p["re"], p["im"]) for p in out["poles"]]
+    sections = [
+        [f"model {m.name}: {m.title}", "", *_parameter_lines(m, out["parameters"], False)],
+        _frequency_lines(out["natural_frequencies_rad_s"]),
+        ["Damping ratios (per mode, from the poles):"]
+        + [
+            f"  zeta{i + 1} = {z:.4f}  (damped frequency {wd:.4f} rad/s)" for i, (z, wd) in enumerate(damping)
+        ],
+        _pole_lines(poles),
+        _property_lines(out),
+        _tf_lines(m, out["transfer_functions"]),
+        _rms_lines(m, out),
+    ]
+    return "\n\n".join("\n".join(s) for s in sections)
+
+
 def report_text(design: Vehicle | QuarterCar) -> str:
     """Short human-readable report of one design: parameters, natural frequencies, poles, TFs.
 
@@ -189,20 +318,9 @@ def report_text(design: Vehicle | QuarterCar) -> str:
     title = m.name.capitalize() + " car"
     if m.name == "quarter":  # the quarter model's defaults are the paper's Tab. 1
         title += " (paper Tab. 1)" if v == Vehicle.default(m) else ""
-    lines = [title, ""]
-    for p in m.parameters:
-        value = v.as_dict()[p.name]
-        if p.default == 0 and value == 0:
-            continue
-        lines.append(f"  {p.name:<3} {p.meaning:<32} {value:>12.6g} {p.unit}")
     lm = linear_model(v)
-    lines += ["", "Undamped natural frequencies eig(K, M):"]
-    lines += [
-        f"  w{i + 1} = {wi:.4f} rad/s  ({wi / 6.283185307179586:.4f} Hz)"
-        for i, wi in enumerate(lm.natural_frequencies)
-    ]
-    lines += ["", "Poles (eigenvalues of A):"]
-    lines += [f"  {p.real:+.4f} {p.imag:+.4f}j rad/s" for p in lm.poles]
+    lines = [title, "", *_parameter_lines(m, v.as_dict(), True)]
+    lines += ["", *_frequency_lines(lm.natural_frequencies), "", *_pole_lines(lm.poles)]
     lines += ["", "Transfer functions (descending powers of s):"]
     inputs = (*(i for i in m.input_names if i not in m.actuator_names), *m.actuator_names)
     keys = [f"{o}/{i}" for i in inputs for o in m.coordinate_names]

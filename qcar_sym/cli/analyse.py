@@ -1,6 +1,7 @@
 """``analyse``: analysis of one car as text or one JSON object (``--json``).
 
-The JSON keys are a public contract (README): add, never rename.  With or without
+Text and JSON print the same numbers, and neither depends on whether the quarter car was
+asked for with ``--model quarter`` or without.  The JSON keys are a public contract (README): add, never rename.  With or without
 ``--model quarter``, ``--ct`` or ``--param``, one object whose keys depend on the model
 only (:func:`_analysis_object`), computed by the model family
 (:func:`qcar_sym.analysis.model_summary.analyse_model`).  ``rms`` holds the stationary
@@ -170,64 +171,25 @@ def _analysis_object(args) -> dict:
     return out
 
 
-def _print_model(out: dict, vehicle_model, args) -> None:
-    m = vehicle_model
-    print(f"model {m.name}: {m.title}")
-    print("parameters: " + ", ".join(f"{k} = {v:g}" for k, v in out["parameters"].items()))
-    print("natural frequencies [rad/s]: " + ", ".join(f"{w:.4f}" for w in out["natural_frequencies_rad_s"]))
-    print("damping ratios (per mode):   " + ", ".join(f"{z:.4f}" for z in out["damping_ratios"]))
-    stable = out["asymptotically_stable"]
-    stable = f"undecided ({out['asymptotically_stable_reason']})" if stable is None else stable
-    print(
-        f"asymptotically stable: {stable}; controllable: {out['controllable']}; "
-        f"observable from {', '.join(m.observe_from)}: {out['observable']}"
-    )
-    if out["rms"] is not None:
-        q = out["road"]["q_m2_s"]
-        print(f"RMS on the random road (q = {q:.4g} m^2/s, V = {args.speed:g} m/s, tracks {args.tracks}):")
-        for k, v in out["rms"]["exact"].items():
-            print(f"  {k:<28} " + (f"{v:.6g}" if v is not None else "infinite: " + out["rms"]["infinite"][k]))
-
-
 def run(args) -> int:
     """Run ``qcar_sym analyse``; returns the exit code.
+
+    One object for the flags (:func:`_analysis_object`), the same with or without
+    ``--model``: printed as JSON (``--json``) or as the one text of any model
+    (:func:`qcar_sym.analysis.model_summary.summary_text`).
 
     Parameters
     ----------
     args : argparse.Namespace
     """
+    out = _analysis_object(args)
     if args.json:
-        print(json.dumps(_analysis_object(args), indent=2))
-        return 0
-    if uses_model_path(args):
-        from qcar_sym.models import get
+        print(json.dumps(out, indent=2))
+    else:
+        from qcar_sym.analysis.model_summary import summary_text
 
-        _print_model(_analysis_object(args), get(args.model or "quarter"), args)
-        return 0
-    road_info = _road(args)  # validates --road, --road-coefficient and --speed in both modes
-    car = car_from_args(args)
-    from qcar_sym.paper.printed_rms import rms_json
-
-    asked = args.road is not None or args.road_coefficient is not None
-    if asked:
-        if car.cs == 0:
-            raise InputError("cs = 0 is out of range: an RMS needs damping, cs must be > 0 N s/m")
-        with model_range(car, "the RMS is"):
-            rms = rms_json(car, road_info["q_m2_s"])
-        from qcar_sym.models.vehicle import Vehicle
-
-        vehicle = Vehicle.from_mapping("quarter", car.as_dict())
-        _check_result(rms, "rms", args, vehicle, car, road_info["q_m2_s"])  # before anything is printed
-    from .report import run as report
-
-    code = report(args)  # text: the same report as `report`, then the RMS if a road was asked for
-    if asked:
-        where = args.road if args.road is not None else f"R = {road_info['road_coefficient_m']:g} m"
-        print(f"\nStationary RMS on the random road ({where}, V = {args.speed:g} m/s):")
-        for variant in ("exact", "paper"):
-            vals = ", ".join(f"{k} {v:.6g}" for k, v in rms[variant].items())
-            print(f"  {variant:<5}: {vals}")
-    return code
+        print(summary_text(out))
+    return 0
 
 
 def register(sub) -> None:
