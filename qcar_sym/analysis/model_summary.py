@@ -193,29 +193,22 @@ def _pole_lines(poles) -> list[str]:
 
 
 def _tf_lines(m, tfs: dict) -> list[str]:
-    """Road inputs first, then actuators; one shared denominator D(s) printed once.  More than
-    16 functions: those from the road inputs to the observed coordinates, the rest named."""
-    inputs = (*(i for i in m.input_names if i not in m.actuator_names), *m.actuator_names)
-    keys = [f"{o}/{i}" for i in inputs for o in m.coordinate_names]
-    if len(keys) > 16:
-        keys = [f"{o}/{i}" for i in inputs if i not in m.actuator_names for o in m.observe_from]
-    dens = {tuple(tfs[k]["den"]) for k in keys}
-    lines = ["Transfer functions (descending powers of s):"]
-    if len(dens) == 1:
-        lines[0] = "Transfer functions N(s) / D(s) (descending powers of s):"
-        lines.append(f"  D(s) = {format_polynomial(tfs[keys[0]]['den'])}")
-    for k in keys:
-        num = format_polynomial(tfs[k]["num"])
-        lines.append(
-            f"  {k}: N(s) = {num}"
-            if len(dens) == 1
-            else f"  {k}: ({num}) / ({format_polynomial(tfs[k]['den'])})"
-        )
-    if len(keys) < len(tfs):
-        lines.append(
-            f"  the other {len(tfs) - len(keys)} (every coordinate from every input): --json, key transfer_functions"
-        )
-    return lines
+    """Road inputs first, then actuators, over the shared denominator D(s).  More than 16:
+    those from the road inputs to the observed coordinates, and where the others are."""
+    roads = [i for i in m.input_names if i not in m.actuator_names]
+    keys = [f"{o}/{i}" for i in (*roads, *m.actuator_names) for o in m.coordinate_names]
+    keys = keys if len(keys) <= 16 else [f"{o}/{i}" for i in roads for o in m.observe_from]
+    poly = {k: (format_polynomial(tfs[k]["num"]), format_polynomial(tfs[k]["den"])) for k in keys}
+    shared = len({d for _, d in poly.values()}) == 1  # one D(s) for every model of the family
+    lines = [f"Transfer functions {'N(s) / D(s) ' if shared else ''}(descending powers of s):"]
+    lines += [f"  D(s) = {poly[keys[0]][1]}"] if shared else []
+    lines += [f"  {k}: N(s) = {n}" if shared else f"  {k}: ({n}) / ({d})" for k, (n, d) in poly.items()]
+    rest = len(tfs) - len(keys)
+    return lines + (
+        [f"  the other {rest} (every coordinate from every input): --json, key transfer_functions"]
+        if rest
+        else []
+    )
 
 
 def _property_lines(out: dict) -> list[str]:
@@ -229,25 +222,19 @@ def _property_lines(out: dict) -> list[str]:
     ]
 
 
-def _road_text(m, out: dict) -> str:
-    """``" (R = 6.5e-06 m, V = 40 m/s: q = 0.0008168 m^2/s)"``: the road of ``out["road"]``."""
-    road, tracks = out.get("road"), len({r.track for r in m.roads}) > 1
-    parts = [] if road is None else [f"V = {road['speed_m_s']:g} m/s: q = {road['q_m2_s']:.4g} m^2/s"]
+def _rms_lines(m, out: dict) -> list[str]:
+    rms, road = out["rms"], out.get("road")
+    if rms is None:
+        why = {False: "the car is not asymptotically stable", None: "asymptotic stability undecided"}
+        return [f"Stationary RMS on a random road: none ({why.get(out['asymptotically_stable'], 'no road')})"]
+    where = [] if road is None else [f"V = {road['speed_m_s']:g} m/s: q = {road['q_m2_s']:.4g} m^2/s"]
     if road is not None:
         r = road["road_coefficient_m"]
-        parts[0] = (f"R = {r:g} m, " if r is not None else f"{road['road']}, ") + parts[0]
-    parts += [f"tracks {out['rms']['tracks']}"] if tracks else []
-    return f" ({', '.join(parts)})" if parts else ""
-
-
-def _rms_lines(m, out: dict) -> list[str]:
-    rms = out["rms"]
-    if rms is None:
-        why = "the car is not asymptotically stable" if out["asymptotically_stable"] is False else ""
-        why = why or ("asymptotic stability undecided" if out["asymptotically_stable"] is None else "no road")
-        return [f"Stationary RMS on a random road: none ({why})"]
+        where[0] = (f"R = {r:g} m" if r is not None else road["road"]) + ", " + where[0]
+    where += [f"tracks {rms['tracks']}"] if len({r.track for r in m.roads}) > 1 else []
     paper = {k: v for k, v in (rms.get("paper") or {}).items() if v is not None}
-    lines = [f"Stationary RMS on the random road{_road_text(m, out)}:"]
+    place = f" ({', '.join(where)})" if where else ""
+    lines = [f"Stationary RMS on the random road{place}:"]
     lines.append(f"  {'output':<28} {'exact':<12}" + (" printed eq. 29-31 (paper)" if paper else ""))
     for k, v in rms["exact"].items():
         text = f"{v:<12.6g}" if v is not None else "infinite: " + rms["infinite"][k]

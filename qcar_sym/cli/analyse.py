@@ -1,7 +1,8 @@
 """``analyse``: analysis of one car as text or one JSON object (``--json``).
 
-Text and JSON print the same numbers, and neither depends on whether the quarter car was
-asked for with ``--model quarter`` or without.  The JSON keys are a public contract (README): add, never rename.  With or without
+Text and JSON print the same object, the same with or without ``--model quarter``; the
+text is :func:`qcar_sym.analysis.model_summary.summary_text`, one renderer for every
+model.  The JSON keys are a public contract (README): add, never rename.  With or without
 ``--model quarter``, ``--ct`` or ``--param``, one object whose keys depend on the model
 only (:func:`_analysis_object`), computed by the model family
 (:func:`qcar_sym.analysis.model_summary.analyse_model`).  ``rms`` holds the stationary

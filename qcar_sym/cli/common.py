@@ -31,7 +31,6 @@ __all__ = [
     "int_in_range",
     "model_range",
     "positive",
-    "positive_float",
     "seed_type",
 ]
 
@@ -192,19 +191,6 @@ def positive(name: str, unit: str):
 
     parse.__name__ = "float"
     return parse
-
-
-def positive_float(text: str) -> float:
-    """argparse type: a float > 0 and finite.
-
-    Parameters
-    ----------
-    text : str
-    """
-    v = _float(text)
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"must be > 0 and finite, got {text!r}")
-    return v
 
 
 def int_in_range(lo: int, hi: int, name: str = "value"):
