@@ -178,12 +178,49 @@ def test_plot_puts_body_acceleration_on_its_own_labelled_axis():
         axes = fig.axes
         assert all("[" in ax.get_ylabel() and "]" in ax.get_ylabel() for ax in axes)
         assert axes[-1].get_xlabel() == "time t [s]"
-        body = next(ax for ax in axes if "body acceleration" in ax.get_ylabel())
-        assert [ln.get_label() for ln in body.get_lines()] == ["body zk''"]
+        body = next(ax for ax in axes if any("(body_acc)" in ln.get_label() for ln in ax.get_lines()))
+        assert [ln.get_label() for ln in body.get_lines()] == ["body acceleration zk'' (body_acc)"]
+        assert body.get_ylabel() == "acceleration\n[m/s^2]"
         lo, hi = body.get_ylim()
         peak = float(np.max(np.abs(r.outputs["body_acc"])))
         assert max(abs(lo), abs(hi)) < 1.5 * peak  # scaled to the body, not to the wheel's +/-150
         assert float(np.max(np.abs(r.outputs["wheel_acc"]))) > 3 * peak
+    finally:
+        plt.close(fig)
+
+
+@pytest.mark.parametrize("name", ["quarter-seat", "half", "full", "bounce-pitch"])
+def test_plot_draws_every_model(name, tmp_path, capsys):
+    """``--plot`` is generic: every displacement, acceleration and travel output, each road
+    and each actuator force is drawn once, as simulated, and the figure passes the course's
+    figure rule (it used to be written for the quarter car only, silently skipped else)."""
+    import matplotlib.pyplot as plt
+
+    from qcar_sym.cli.simulate import PLOT_KINDS, _figure
+    from qcar_sym.course.figures import finish
+    from qcar_sym.models.vehicle import Vehicle
+    from qcar_sym.simulation.model_simulate import simulate_model_road
+
+    png = tmp_path / "out.png"
+    argv = ["simulate", "--model", name, "--road", "bump", "--duration", "1", "--plot", str(png)]
+    assert main(argv) == 0 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    capsys.readouterr()
+    r = simulate_model_road(Vehicle.default(name), "bump", "passive", duration=1.0, seed=1)
+    fig = _figure(r)
+    try:
+        finish(fig)
+        drawn = {
+            ln.get_label().rsplit(" ", 1)[-1].strip("()"): ln.get_ydata()
+            for ax in fig.axes
+            for ln in ax.get_lines()
+        }
+        model = r.vehicle.model
+        want = {o.name: r.outputs[o.name] for o in model.outputs if o.kind in PLOT_KINDS}
+        want |= {a.name: r.u[:, i] for i, a in enumerate(model.actuators)}
+        want |= {road.name: r.r[:, i] for i, road in enumerate(model.roads)}
+        assert sorted(drawn) == sorted(want)
+        for k, y in want.items():
+            np.testing.assert_array_equal(drawn[k], y)
     finally:
         plt.close(fig)
 

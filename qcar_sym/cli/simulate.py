@@ -41,34 +41,74 @@ FLAT_ROAD = 1e-12
 MIN_FS = 200.0
 
 
+#: Output kinds drawn by ``--plot``, in panel order (the tyre outputs are in ``--json``).
+PLOT_KINDS = ("displacement", "acceleration", "travel")
+
+
+def _short(meaning: str) -> str:
+    """A legend's text: the meaning without its parenthesised remarks."""
+    import re
+
+    return re.sub(r"\s*\([^)]*\)", "", meaning)
+
+
+def _panels(r) -> list[tuple[str, list[tuple[str, object]]]]:
+    """``(y label, [(legend label, samples), ...])`` per panel of :func:`_figure`.
+
+    One group per output kind and unit (the road elevations join the displacements in m);
+    a group splits where a signal's peak is under a tenth of its panel's largest, so that
+    each panel is scaled to what it shows (a body's +/-3 m/s^2 beside a wheel's +/-150);
+    a signal under 1e-9 of its group's largest (rounding noise) stays with the largest."""
+    import numpy as np
+
+    model = r.vehicle.model
+    groups: dict[tuple[str, str], list] = {}
+    for i, road in enumerate(model.roads):
+        groups.setdefault(("displacement", "m"), []).append((f"road {road.name}", r.r[:, i]))
+    for o in model.outputs:
+        if o.kind in PLOT_KINDS:
+            groups.setdefault((o.kind, o.unit), []).append(
+                (f"{_short(o.meaning)} ({o.name})", r.outputs[o.name])
+            )
+    forces = [(f"{_short(a.meaning)} ({a.name})", r.u[:, i]) for i, a in enumerate(model.actuators)]
+    panels = []
+    for (kind, unit), series in [*groups.items(), *([(("force", "N"), forces)] if forces else [])]:
+        peaks = [float(np.max(np.abs(y), initial=0.0)) for _, y in series]
+        order = sorted(range(len(series)), key=lambda k: -peaks[k])
+        split: list[list[int]] = []
+        for k in order:
+            if split and peaks[k] <= 1e-9 * peaks[order[0]]:  # rounding noise: drawn as the zero it is
+                split[0].append(k)
+            elif split and peaks[k] >= peaks[split[-1][0]] / 10:
+                split[-1].append(k)
+            else:
+                split.append([k])
+        for members in sorted(split, key=min):
+            chosen = [series[k] for k in sorted(members)]
+            panels.append((f"{kind}\n[{unit}]", chosen))
+    return panels
+
+
 def _figure(r):
-    """The responses of one quarter-car run (a :class:`~qcar_sym.simulation.model_simulate.ModelResponse`):
-    road and displacements, body and wheel acceleration (each on its own axis: +/-3 vs
-    +/-150 m/s^2), travel and force; labelled axes with units, a title."""
+    """The responses of one run of any model (a
+    :class:`~qcar_sym.simulation.model_simulate.ModelResponse`): road elevations and
+    displacements, accelerations, travels and actuator forces, panels as :func:`_panels`
+    groups them; labelled axes with units, legends beside the axes, a title."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
-    panels = (
-        (
-            "displacement [m]",
-            (("road zr", r.r[:, 0]), ("body zk", r.outputs["zk"]), ("wheel zp", r.outputs["zp"])),
-        ),
-        ("body acceleration\nzk'' [m/s^2]", (("body zk''", r.outputs["body_acc"]),)),
-        ("wheel acceleration\nzp'' [m/s^2]", (("wheel zp''", r.outputs["wheel_acc"]),)),
-        ("suspension travel\nzk - zp [m]", (("zk - zp", r.outputs["suspension_travel"]),)),
-        ("actuator force\nfa [N]", (("fa", r.u[:, 0]),)),
-    )
-    for ax, (label, series) in zip(axes, panels, strict=True):
+    panels = _panels(r)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.2 * len(panels)), sharex=True, squeeze=False)
+    for ax, (label, series) in zip(axes[:, 0], panels, strict=True):
         for name, y in series:
             ax.plot(r.t, y, label=name, lw=0.8)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
-    axes[-1].set_xlabel("time t [s]")
-    fig.suptitle(f"Quarter car, {r.controller} controller on the {r.road} road")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
+    axes[-1, 0].set_xlabel("time t [s]")
+    fig.suptitle(f"{r.vehicle.model.title}: {r.controller} controller on the {r.road} road")
     fig.tight_layout()
     return fig
 
@@ -270,7 +310,7 @@ def run(args) -> int:
         raise vehicle_out_of_range(
             vehicle, "", f"the RMS of {lost[0]} underflows floating point (its squares)"
         )
-    if args.plot and vehicle.model.name == "quarter":
+    if args.plot:
         _plot(resp, args.plot)
     out = {
         "model": vehicle.model.name,
