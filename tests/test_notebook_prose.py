@@ -25,10 +25,6 @@ NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9][0-9]-*.ipynb"))
 PROSE_NUMBER = re.compile(r"(?<![\w.])\d+\.\d+(?:e[-+]?\d+)?(?![\w.]*\d)(\s*%)?")
 ANY_NUMBER = re.compile(r"\d+(?:\.\d+)?(?:e[-+]?\d+)?")
 
-#: Notebooks this test reports but that are not ours to edit (issue 13); each entry says
-#: which numbers fail.  Remove an entry when its notebook is fixed (strict xfail).
-KNOWN: dict[str, str] = {}
-
 
 def _paper_values() -> list[float]:
     from qcar_sym.paper import printed as paper
@@ -111,14 +107,7 @@ def paper_values():
     return _paper_values()
 
 
-@pytest.mark.parametrize(
-    "path",
-    [
-        pytest.param(p, marks=pytest.mark.xfail(reason=KNOWN[p.name], strict=True)) if p.name in KNOWN else p
-        for p in NOTEBOOKS
-    ],
-    ids=[p.name for p in NOTEBOOKS],
-)
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_every_number_in_prose_is_computed(path, paper_values):
     missing = unmatched_numbers(path, paper_values)
     assert not missing, f"{path.name}: numbers in markdown that no output shows: {missing}"

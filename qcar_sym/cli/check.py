@@ -3,7 +3,7 @@
 Exit codes: 0 equal (proved), 1 different (a dimensionally inconsistent formula is different
 and still prints its result), 2 bad input (one-line error), 3 agrees numerically but not
 proven (no exact route: radicals).  ``--list`` lists the quantities.
-The JSON keys are a public contract (README): add, never rename.
+The JSON keys are a public contract (docs/reference.md): add, never rename.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ object per model whose keys do not depend on the other flags (``--model quarter`
 keys, ``null`` for a model without them, then ``<output>_rms``/``_peak`` of every output and
 ``<actuator>_rms_N``/``_peak_N``), ``road``, ``controller``, ``speed_m_s``, ``duration_s``,
 ``fs_Hz``, ``seed``, ``tracks``, ``parameters``.  The JSON keys are a public contract
-(README): add, never rename.
+(docs/reference.md): add, never rename.
 """
 
 from __future__ import annotations

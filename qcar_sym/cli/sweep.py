@@ -1,6 +1,6 @@
 """``sweep``: many designs x road seeds of any model in the closed loop, as JSON or CSV.
 
-The JSON rows and the CSV columns are a public contract (README): add, never rename.
+The JSON rows and the CSV columns are a public contract (docs/reference.md): add, never rename.
 """
 
 from __future__ import annotations
