@@ -141,7 +141,9 @@ def test_reference_page_is_docs_reference(book):
     assert len(headings) >= 8
     for heading in headings:  # every section of docs/reference.md, as the book renders it
         shown = heading.replace("`", "").replace("&", "&amp;")
-        assert re.search(rf"<h2>{re.escape(shown)}</h2>", re.sub(r"</?code>", "", page)), heading
+        assert re.search(rf"<h2 id=\"[\w-]+\">{re.escape(shown)}</h2>", re.sub(r"</?code>", "", page)), (
+            heading
+        )
     assert "python -m qcar_sym check" in page and 'href="reference.html"' in (book / "index.html").read_text()
     assert "errata:start" in page and "<table>" in page  # the generated errata, the tables as tables
     assert not re.search(r"<script[^>]*\bsrc=\"https?://", page)

@@ -148,3 +148,19 @@ def test_reference_names_every_bench_line():
     assert len(lines) >= 15
     for name in lines:
         assert f"`{name}: " in bench, name
+
+
+def test_every_readme_link_into_the_reference_finds_its_section_in_the_book():
+    """README links ``docs/reference.md#<id>``; GitHub and the book's reference page must
+    both have that id (the page's ids are GitHub's, :func:`qcar_sym.course.book.reference_page`)."""
+    from qcar_sym.course.book import reference_page
+
+    root = Path(__file__).resolve().parents[1]
+    readme = (root / "README.md").read_text()
+    page = reference_page((root / "docs" / "reference.md").read_text())
+    links = set(re.findall(r"\(docs/reference\.md#([\w-]+)\)", readme))
+    ids = set(re.findall(r'<h[1-6] id="([^"]+)"', page))
+    assert len(links) >= 8
+    assert links <= ids, sorted(links - ids)
+    contents = re.findall(r'<li><a href="#([^"]+)">', page)
+    assert contents and set(contents) <= ids

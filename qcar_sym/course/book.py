@@ -134,20 +134,42 @@ def reference_page(markdown: str) -> str:
     Examples
     --------
     >>> page = reference_page("# Reference\\n## Command line\\n`qcar_sym report`\\n")
-    >>> "<code>qcar_sym report</code>" in page, "<h2>Command line</h2>" in page
+    >>> "<code>qcar_sym report</code>" in page, '<h2 id="command-line">Command line</h2>' in page
     (True, True)
     """
     import mistune
 
+    body, contents = _heading_ids(mistune.html(markdown))
     nav = _NAV.format(style=_NAV_STYLE, links="")
     return offline_page(
         f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>qcar_sym: reference</title>
 <style>{_STYLE}</style></head><body>{nav}
-{mistune.html(markdown)}
+<nav><ul>{contents}</ul></nav>
+{body}
 </body></html>
 """
     )
+
+
+def _heading_ids(body: str) -> tuple[str, str]:
+    """Headings given GitHub's ids (``docs/reference.md#command-line`` links the same
+    section on GitHub and in the book) and a contents list of the ``h2`` headings."""
+    seen: dict[str, int] = {}
+    contents = []
+
+    def one(m):
+        text = re.sub(r"<[^>]+>", "", m.group(2))
+        slug = re.sub(r"[^\w\- ]", "", html.unescape(text).lower()).replace(" ", "-")
+        n = seen.get(slug, 0)
+        seen[slug] = n + 1
+        slug = f"{slug}-{n}" if n else slug
+        if m.group(1) == "2":
+            contents.append(f'<li><a href="#{slug}">{text}</a></li>')
+        return f'<h{m.group(1)} id="{slug}">{m.group(2)}</h{m.group(1)}>'
+
+    body = re.sub(r"<h([1-6])>(.*?)</h\1>", one, body)
+    return body, "".join(contents)
 
 
 def _index(pages: list[tuple[str, str, str]], rows, anchors=None, executed=None) -> str:
