@@ -1,6 +1,6 @@
 """JSON-ready analysis of any model (``analyse --model NAME --json``) and its parameter table.
 
-The keys are a public contract (README): for every model the keys the quarter car's
+The keys are a public contract (docs/reference.md): for every model the keys the quarter car's
 ``analyse --json`` gives, plus ``model``, ``damping_ratios_per_pole`` (aligned with
 ``poles``, as python-control's ``damp``), ``transfer_function_method`` and, in ``rms``,
 ``infinite`` (output -> reason) for responses with no stationary variance.

@@ -2,7 +2,7 @@
 
 Text and JSON print the same object, the same with or without ``--model quarter``; the
 text is :func:`qcar_sym.analysis.model_summary.summary_text`, one renderer for every
-model.  The JSON keys are a public contract (README): add, never rename.  With or without
+model.  The JSON keys are a public contract (docs/reference.md): add, never rename.  With or without
 ``--model quarter``, ``--ct`` or ``--param``, one object whose keys depend on the model
 only (:func:`_analysis_object`), computed by the model family
 (:func:`qcar_sym.analysis.model_summary.analyse_model`).  ``rms`` holds the stationary
