@@ -111,6 +111,18 @@ def test_mathml_renders_offline_without_console_errors(tmp_path):
     assert console == ""
 
 
+def test_no_page_shows_raw_tex(book):
+    """Every ``$...$`` of the prose became MathML, also where the ``$`` follows a letter or a
+    slash (``m/s$^2$``, as Jupyter renders it): no dollar sign is left in a page's text
+    outside code, outputs and scripts."""
+    from qcar_sym.course.offline import _VERBATIM
+
+    for path in sorted(book.glob("*.html")):
+        text = re.sub(r"<[^>]+>", "", _VERBATIM.sub("", path.read_text()))
+        left = re.findall(r".{0,30}\$.{0,30}", text)
+        assert not left, (path.name, left[:3])
+
+
 def test_book_pages_need_no_network(book, tmp_path):
     pages = sorted(book.glob("*.html"))
     assert len(pages) >= 14

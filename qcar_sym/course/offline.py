@@ -25,7 +25,7 @@ __all__ = ["offline_page"]
 #: Elements whose text is never mathematics.
 _VERBATIM = re.compile(r"(<(pre|code|script|style|textarea)\b.*?</\2>)", re.S | re.I)
 _MATH = re.compile(
-    r"\$\$(?P<d1>.+?)\$\$|\\\[(?P<d2>.+?)\\\]|\\\((?P<i1>.+?)\\\)|(?<![\\$\w])\$(?P<i2>[^$\s](?:[^$]*?[^$\s])?)\$(?!\w)",
+    r"\$\$(?P<d1>.+?)\$\$|\\\[(?P<d2>.+?)\\\]|\\\((?P<i1>.+?)\\\)|(?<![\\$])\$(?P<i2>[^$\s](?:[^$]*?[^$\s])?)\$(?!\w)",
     re.S,
 )
 #: An anchor id, or a link to one, that holds TeX (nbconvert copies the heading's source).
@@ -86,9 +86,11 @@ def offline_page(page: str) -> str:
     ...                    '<script src="https://cdn.example/mathjax.js"></script>')
     >>> out.count("<math"), "https://" in out, "<code>$x$</code>" in out
     (1, False, True)
-    >>> out = offline_page('<h2 id="2.-Body-$m_1-%5Cddot-z_k$">2. Body $m_1 \\ddot z_k$</h2>')
+    >>> out = offline_page('<h2 id="2.-Body-$m_1-%5Cddot-z_k$">2. Body $m_1 \\\\ddot z_k$</h2>')
     >>> out.split('"')[1], out.count("<math")
     ('2.-Body-m_1-ddot-z_k', 1)
+    >>> offline_page("<p>(m/s$^2$)/m</p>").count("<math")  # a $ after a letter, as Jupyter reads it
+    1
     """
     for pattern in _NETWORK:
         page = pattern.sub("", page)
