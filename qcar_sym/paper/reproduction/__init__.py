@@ -148,7 +148,7 @@ BASES = {
 SEVERITY_BASES = {
     "computed": "the consequence of correcting the row was run (the reason says what changed or did not)",
     "rule": "by rule: typesetting and notation are cosmetic",
-    "default": "no consequence is run: minor (nothing of the paper's is recomputed from it)",
+    "default": "no consequence can be run: minor (the reason says why, in one clause)",
 }
 
 
@@ -567,6 +567,8 @@ class Spec:
             cons, why = cons if isinstance(cons, tuple) else (cons, None)
             if why:
                 reason += f" Severity {cons}, computed: {why}"
+        elif kind and kind != "typesetting" and not self.notation and self.id in _not_run():
+            reason += f" Severity minor, no consequence run: {_not_run()[self.id]}."
         ours = self.show(ctx) if self.show is not None else ctx.get("ours", ctx["value"])
         return {
             "id": self.id,
@@ -638,6 +640,12 @@ def _consequences() -> dict:
     from .consequences import CONSEQUENCES
 
     return CONSEQUENCES
+
+
+def _not_run() -> dict:
+    from .consequences import NOT_RUN
+
+    return NOT_RUN
 
 
 def _plain(x):

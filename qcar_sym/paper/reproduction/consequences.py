@@ -3,8 +3,10 @@ re-run what the paper concludes from it, and see whether the conclusion changes.
 
 Each function returns ``(severity, text)``: ``"major"`` when the corrected statement changes
 a conclusion, a design or a stability verdict of the paper, ``"minor"`` when it does not; the
-text gives the numbers.  :data:`CONSEQUENCES` maps row ids to them (the one place; rows that
-judge notation or typesetting are cosmetic by rule and run none).
+text gives the numbers.  :data:`CONSEQUENCES` maps row ids to them (rows whose consequence needs
+their own topic module's runs pass it as ``Spec.consequence`` there, e.g. ``flc-rules``); rows that
+judge notation or typesetting are cosmetic by rule and run none; :data:`NOT_RUN` says, per row,
+why no consequence can be run.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from qcar_sym.models.symbols import signal, sym, t
 from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
-__all__ = ["ALMOST_SAME_PCT", "CONSEQUENCES", "poles_of_printed_eq1"]
+__all__ = ["ALMOST_SAME_PCT", "CONSEQUENCES", "NOT_RUN", "poles_of_printed_eq1"]
 
 #: Our reading of "almost the same" (sec. 3 and 13): within this many per cent.
 ALMOST_SAME_PCT = 5.0
@@ -49,9 +51,14 @@ def poles_of_printed_eq1() -> np.ndarray:
     return np.linalg.eigvals(A)
 
 
+def _derived_poles() -> np.ndarray:
+    """Poles [1/s] of the derived state matrix (eq. 20-22) at Tab. 1."""
+    return np.linalg.eigvals(np.array(D.state_space()[0].subs(_tab1()), dtype=float))
+
+
 def _eq1_body(ctx) -> tuple[str, str]:
     printed = poles_of_printed_eq1()
-    derived = np.linalg.eigvals(np.array(D.state_space()[0].subs(_tab1()), dtype=float))
+    derived = _derived_poles()
     d_der = routes.pole_set_distance(derived, paper.TAB2_POLES)
     d_pr = routes.pole_set_distance(printed, paper.TAB2_POLES)
     sev = "minor" if d_der < d_pr else "major"
@@ -127,6 +134,118 @@ def _zeta_route(ctx) -> tuple[str, str]:
     )
 
 
+def _almost_same_pct(car) -> float:
+    """Sec. 3's test for ``car``: largest % gap between a one-DOF estimate and eig(K, M)'s frequency."""
+    return max(100 * abs(r["sdof"]["wn"] / r["paper"]["wn"] - 1) for r in routes.damping_table(car))
+
+
+def _optimised_frequencies(ctx) -> tuple[str, str]:
+    """sec. 1: sec. 3's comparison run for the optimised designs of Tab. 3 instead of Tab. 1."""
+    from qcar_sym.paper import printed_rms
+
+    cars = {"Tab. 1": QuarterCar.paper()}
+    cars |= {
+        f"Tab. 3 {k.upper()}": QuarterCar(
+            **{n: float(printed_rms.TAB3[k][n]) for n in ("m1", "m2", "cs", "k1", "k2")}
+        )
+        for k in ("sqp", "ga")
+    }
+    gaps = {k: _almost_same_pct(c) for k, c in cars.items()}
+    verdicts = {k: g <= ALMOST_SAME_PCT for k, g in gaps.items()}
+    same = len(set(verdicts.values())) == 1
+    return ("minor" if same else "major"), (
+        "sec. 3's one-DOF vs eig(K, M) comparison run for each design gives a largest gap of "
+        + ", ".join(f"{g:.2f} % ({k})" for k, g in gaps.items())
+        + f": 'almost the same' ({ALMOST_SAME_PCT:g} %) {'keeps' if same else 'changes'} its verdict for the "
+        "optimised model."
+    )
+
+
+def _zk_fa_numerator(forcing: sp.Matrix) -> np.ndarray:
+    """Monic-denominator numerator of zk/fa at Tab. 1 for the right side ``forcing`` fa (eq. 2)."""
+    s = sp.Symbol("s")
+    M, C, K, _ = (X.subs(_tab1()) for X in D.mck())
+    Z = M * s**2 + C * s + K
+    num = (Z.adjugate() * forcing)[0]
+    lead = sp.Poly(Z.det(), s).LC()
+    return np.array([float(c / lead) for c in sp.Poly(sp.expand(num), s).all_coeffs()])
+
+
+def _eq2_forcing(ctx) -> tuple[str, str]:
+    """eq. 2: the poles need only M, C, K; sec. 5's zk/fa shows which right side the paper used."""
+    printed = _zk_fa_numerator(paper.eq2_forcing().subs(signal("fa"), 1))  # fa in both rows
+    derived = _zk_fa_numerator(D.mck()[3][:, 0])
+    sec5 = np.array(paper.SEC5_TF_FA["zk/fa"], dtype=float)
+    d_der, d_pr = (float(np.max(np.abs(n - sec5) / np.max(np.abs(sec5)))) for n in (derived, printed))
+    sev = "minor" if d_der < d_pr else "major"
+    return sev, (
+        "the right side does not enter the poles (eig of M, C, K), so Tab. 2 and the stability verdict hold; the "
+        f"zk/fa numerator with fa in both rows is {np.round(printed, 4).tolist()}, with the derived [fa, -fa] "
+        f"{np.round(derived, 4).tolist()}, and sec. 5's printed {sec5.tolist()} is the derived one's (relative "
+        f"distance {d_der:.0e}, the printed right side's {d_pr:.2f}): the paper's results already use the corrected "
+        "equation; the road input is eq. 6's (row eq6)."
+    )
+
+
+def _residue_poles(ctx) -> tuple[str, str]:
+    """sec. 3: the printed residues are used for nothing; the printed poles of the same call are right."""
+    d = routes.pole_set_distance(paper.SEC3_RESIDUE["p"], _derived_poles())
+    ok = d < 1e-4
+    return ("minor" if ok else "major"), (
+        f"the poles p of the same residue call are those of zk/fa (relative distance {d:.0e}), and sec. 3 computes "
+        f"its frequencies and damping from the poles only: they {'hold' if ok else 'change'}; no number of the "
+        "paper is computed from r or k."
+    )
+
+
+def _eq15_formula(ctx) -> tuple[str, str]:
+    """eq. 15: the formula as written (m1) and as evaluated (m2) in sec. 3's 'almost the same' test."""
+    tab, w_eig = paper.TAB1, float(paper.SEC3_NATURAL_FREQUENCIES[1])
+    gaps = {m: 100 * abs(np.sqrt(tab["k2"] / tab[m]) / w_eig - 1) for m in ("m1", "m2")}
+    printed = float(paper.EQ10_17["eq15_wn2"])
+    used = min(gaps, key=lambda m: abs(np.sqrt(tab["k2"] / tab[m]) - printed))
+    verdict = {m: g <= ALMOST_SAME_PCT for m, g in gaps.items()}
+    return ("minor" if used == "m2" and verdict["m2"] else "major"), (
+        f"sqrt(k2/m2) gives a wheel frequency {gaps['m2']:.2f} % from eig(K, M)'s {w_eig}, sqrt(k2/m1) "
+        f"{gaps['m1']:.2f} %; the printed {printed} is nearest sqrt(k2/{used}) = {np.sqrt(tab['k2'] / tab[used]):.3f}, so the paper's 'almost the same' "
+        f"({ALMOST_SAME_PCT:g} %) already rests on the corrected formula and holds."
+    )
+
+
+def _sec6_tf_used(ctx) -> tuple[str, str]:
+    """sec. 6: the laplace printout feeds nothing; ssdata/ctrb/obsv use the tf's denominator."""
+    den = np.array(paper.SEC6_MATLAB_TF["den"], dtype=float)
+    d = routes.pole_set_distance(np.roots(den), paper.TAB2_POLES)
+    A, B, C, _ = routes.matlab_ssdata(np.array(paper.SEC6_MATLAB_TF["num"], dtype=float), den)
+    rc = controllability.rank(controllability.ctrb(A, B))
+    ro = controllability.rank(controllability.obsv(A, C))
+    ok = d < 1e-2 and rc == 4 and ro == 4
+    return ("minor" if ok else "major"), (
+        f"secs. 6-9 go on from tf(...)'s degree-4 denominator, whose roots are Tab. 2's poles (relative distance "
+        f"{d:.0e}) and whose realisation has ranks {rc} (ctrb) and {ro} (obsv), not from the laplace printout: the "
+        f"verdicts of secs. 8-9 {'hold' if ok else 'change'}."
+    )
+
+
+def _sec11_R_reading(ctx) -> tuple[str, str]:
+    """sec. 11: with the unit m^3 the printed 6.5e-6 would be Gq(n0); R = 2 pi n0^2 Gq(n0) then. Re-optimise."""
+    from qcar_sym.paper import optimise as O
+    from qcar_sym.paper import printed_rms
+    from qcar_sym.road.psd import N0
+
+    factor = 2 * np.pi * N0**2
+    a, b = (O.sqp(O.Problem(q=f * printed_rms.paper_intensity())) for f in (1.0, factor))
+    moved = max(abs(b.x[n] / a.x[n] - 1) for n in a.x)
+    same = moved < 1e-6 and a.feasible == b.feasible and a.active == b.active
+    return ("minor" if same else "major"), (
+        f"reading {printed_rms.SEC11_R} {printed_rms.SEC11_R_UNIT} as Gq(n0) makes R = 2 pi n0^2 Gq(n0) = {factor:.4f} x the printed R; the exact SQP "
+        f"optimum then moves by {moved:.0e} (largest relative parameter change), feasible {a.feasible} -> "
+        f"{b.feasible}, active bounds {'unchanged' if a.active == b.active else 'changed'}; only the RMS values "
+        f"scale (body acceleration {a.objective:.4f} -> {b.objective:.4f} m/s^2): the design and its "
+        f"feasibility {'hold' if same else 'change'}."
+    )
+
+
 #: row id -> ctx -> (severity, text): the consequence of correcting the row, run.
 CONSEQUENCES = {
     "eq1-body": _eq1_body,
@@ -141,4 +260,23 @@ CONSEQUENCES = {
     "sec8-ctrb-vacuous": _physical_ranks,
     "sec9-obsv-vacuous": _physical_ranks,
     "sec6-num": _numerator_fix,
+    "intro-natural-frequencies": _optimised_frequencies,
+    "eq2": _eq2_forcing,
+    "sec3-residue": _residue_poles,
+    "eq15-wn2-formula": _eq15_formula,
+    "sec6-laplace": _sec6_tf_used,
+    "sec6-laplace-misuse": _sec6_tf_used,
+    "sec11_R": _sec11_R_reading,
+}
+
+#: row id -> why no consequence can be run (one clause, appended to the reason of a minor-by-default row).
+NOT_RUN = {
+    "sec11-ga-cost": "a statement about the optimisers' cost, from which the paper computes no design or verdict "
+    "(both designs are judged on their own in the tab3_* rows)",
+    "flc-eq35": "the controller the paper runs is Fig. 9's table, which eq. 35's legend only names, so correcting "
+    "the legend changes no rule or number",
+    "sec13_sqp": "an iteration count is reported, not used: no design, feasibility or stability verdict is computed "
+    "from it",
+    "sec13_ga": "a generation count is reported, not used: no design, feasibility or stability verdict is computed "
+    "from it",
 }

@@ -299,6 +299,33 @@ def _road_holding_reason(c, verdict: str) -> str:
     )
 
 
+def _flc_verdicts(options: tuple = ()) -> dict:
+    """Per membership family: limit cycle and sign of the comfort change per window, FLC vs passive."""
+    out = {}
+    for name, w in widths().items():
+        s = bump_study(w, max(WINDOWS), options)
+        out[name] = (s["cycle"].sustained, tuple(s["windows"][T]["rms_change"] < 0 for T in WINDOWS), s)
+    return out
+
+
+def _flc_17_rules(ctx) -> tuple[str, str]:
+    """Fig. 9: the 17 printed rules alone vs our 18 (the missing combination -> PM)."""
+    ours, printed = _flc_verdicts(), _flc_verdicts((("missing_rule", None),))
+    same = all(ours[k][:2] == printed[k][:2] for k in ours)
+    T = max(WINDOWS)
+    parts = [
+        f"{k}: limit cycle {ours[k][0]} / {printed[k][0]}, body-acceleration RMS change over {T:g} s "
+        f"{ours[k][2]['windows'][T]['rms_change']:+.1f} % / {printed[k][2]['windows'][T]['rms_change']:+.1f} %"
+        for k in ours
+    ]
+    return ("minor" if same else "major"), (
+        "the bump run with 18 rules / with the 17 printed ones only: "
+        + "; ".join(parts)
+        + f"; the limit-cycle and comfort verdicts (windows {', '.join(f'{t:g}' for t in WINDOWS)} s) "
+        + ("hold." if same else "change.")
+    )
+
+
 def specs() -> list[Spec]:
     u = paper.SEC12_UNIVERSES
     universes = {k: (float(lo), float(hi)) for k, (lo, hi) in u.items()}
@@ -320,6 +347,7 @@ def specs() -> list[Spec]:
             ),
             f"{NB08} sec. 2",
             checks="formula",
+            consequence=_flc_17_rules,
         ),
         Spec(
             "flc-eq35",
