@@ -238,8 +238,14 @@ def _sec11_R_reading(ctx) -> tuple[str, str]:
     moved = max(abs(b.x[n] / a.x[n] - 1) for n in a.x)
     same = moved < 1e-6 and a.feasible == b.feasible and a.active == b.active
     return ("minor" if same else "major"), (
-        f"reading {printed_rms.SEC11_R} {printed_rms.SEC11_R_UNIT} as Gq(n0) makes R = 2 pi n0^2 Gq(n0) = {factor:.4f} x the printed R; the exact SQP "
-        f"optimum then moves by {moved:.0e} (largest relative parameter change), feasible {a.feasible} -> "
+        f"reading {printed_rms.SEC11_R} {printed_rms.SEC11_R_UNIT} as Gq(n0) makes R = 2 pi n0^2 Gq(n0) = "
+        f"{factor:.4f} x the printed R; the exact SQP optimum then "
+        + (
+            "moves by less than 1e-6 (relative, every parameter)"
+            if moved < 1e-6
+            else f"moves by {moved:.1e} (relative)"
+        )
+        + f", feasible {a.feasible} -> "
         f"{b.feasible}, active bounds {'unchanged' if a.active == b.active else 'changed'}; only the RMS values "
         f"scale (body acceleration {a.objective:.4f} -> {b.objective:.4f} m/s^2): the design and its "
         f"feasibility {'hold' if same else 'change'}."
