@@ -157,7 +157,7 @@ def table_markdown(rows) -> str:
         f"- by severity: {count('severity')}",
         f"- by basis: {count('basis')}",
         f"- severity by: {count('severity_basis')} (computed: the corrected statement was run; rule: "
-        "typesetting and notation; default: nothing re-run)",
+        "typesetting and notation; default: none can be run, the reason says why)",
     ]
     out += ["", TOLERANCE_NOTE]
     cols = [f for f in FIELDS if f != "where"]
