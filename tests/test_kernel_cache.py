@@ -195,6 +195,10 @@ def test_with_a_warm_cache_the_numeric_layers_do_not_import_sympy(tmp_path):
         "car = params.QuarterCar.paper()\n"
         "model_summary.report_text(car); road_rms.rms_batch('quarter', car.as_dict(), 8e-4, 40.0)\n"
         "LinearModel(Vehicle.default('half')).poles\n"
+        "import contextlib, io\n"
+        "from qcar_sym.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['analyse', '--model', 'half', '--json']) == 0\n"
         "print('sympy' in sys.modules)\n"
     )
     env = _env(**{disk.ENV: str(tmp_path / "c")})

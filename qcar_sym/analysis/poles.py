@@ -270,7 +270,7 @@ def stability_verdict(lm) -> tuple[bool | None, str | None]:
     ``100 eps ||A_bal|| kappa`` (A balanced by :func:`scipy.linalg.matrix_balance`, kappa the
     condition number of the pole), or one is beyond it on the right; a car without
     damping has the exact poles +/- j w (not stable).  Otherwise a symbolic model of at most
-    :data:`~qcar_sym.derivation.model.HURWITZ_SYMBOLIC_MAX_DOF` coordinates is decided by
+    :data:`~qcar_sym.models.base.HURWITZ_SYMBOLIC_MAX_DOF` coordinates is decided by
     its Routh-Hurwitz minors evaluated exactly (rational arithmetic); a larger one is
     undecided (issue 21 S2).
 
@@ -293,7 +293,7 @@ def stability_verdict(lm) -> tuple[bool | None, str | None]:
     """
     import scipy.linalg as sla
 
-    from qcar_sym.derivation.model import HURWITZ_SYMBOLIC_MAX_DOF
+    from qcar_sym.models.base import HURWITZ_SYMBOLIC_MAX_DOF
 
     if not np.any(lm.matrices[1]):
         return False, None

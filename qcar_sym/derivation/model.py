@@ -22,6 +22,7 @@ import sympy as sp
 from ..diskcache import persistent, storable
 from ..errors import InputError, UnknownName
 from ..models import get as get_model
+from ..models.base import HURWITZ_SYMBOLIC_MAX_DOF as _HURWITZ_MAX
 from ..models.base import Definition, Symbols
 
 __all__ = [
@@ -313,9 +314,9 @@ def transfer_function(model, key: str) -> tuple[sp.Poly, sp.Poly]:
     return _tf(_name(model), key)
 
 
-#: Largest model (coordinates) whose Hurwitz minors are expanded symbolically: the half
-#: car's degree-8 minors in 14 symbols do not finish in minutes.
-HURWITZ_SYMBOLIC_MAX_DOF = 3
+#: Largest model (coordinates) whose Hurwitz minors are expanded symbolically (defined
+#: in :mod:`qcar_sym.models.base`, so that the numeric tiers need not import SymPy).
+HURWITZ_SYMBOLIC_MAX_DOF = _HURWITZ_MAX
 
 
 @persistent(model_arg=True)

@@ -23,7 +23,21 @@ from typing import Any
 
 from ..errors import SMALLEST, InputError, UnknownName, too_small_text
 
-__all__ = ["Actuator", "Coordinate", "Definition", "Model", "Output", "Parameter", "Road", "Symbols"]
+#: Largest model (coordinates) whose Hurwitz minors are expanded symbolically: the half
+#: car's degree-8 minors in 14 symbols do not finish in minutes.
+HURWITZ_SYMBOLIC_MAX_DOF = 3
+
+__all__ = [
+    "HURWITZ_SYMBOLIC_MAX_DOF",
+    "Actuator",
+    "Coordinate",
+    "Definition",
+    "Model",
+    "Output",
+    "Parameter",
+    "Road",
+    "Symbols",
+]
 
 
 @dataclass(frozen=True)
