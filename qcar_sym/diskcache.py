@@ -41,16 +41,21 @@ import os
 import stat
 import sys
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache as _memo
 from functools import wraps
 from pathlib import Path
+from typing import Any
 
 from .formula.sym_json import storable
 from .io import read_regular
 
 __all__ = [
     "persistent",
+    "computed",
+    "package_files",
+    "LIBRARIES",
     "ENV",
     "FORMAT",
     "MAX_ENTRY_BYTES",
@@ -126,11 +131,23 @@ def _file_digest(path: str) -> str:
     return hashlib.sha256(read_regular(path, MAX_ENTRY_BYTES)).hexdigest()
 
 
+#: Libraries whose versions join every key: SymPy derives; the others compute the stored
+#: results of :func:`computed` (a version that is not installed keys as "absent").
+LIBRARIES = ("sympy", "numpy", "scipy", "control", "numba")
+
+
 @_memo
 def _versions() -> str:
-    from importlib.metadata import version
+    from importlib.metadata import PackageNotFoundError, version
 
-    return f"sympy {version('sympy')}; python {sys.version_info[0]}.{sys.version_info[1]}; format {FORMAT}"
+    def v(name):
+        try:
+            return version(name)
+        except PackageNotFoundError:
+            return "absent"
+
+    libs = "; ".join(f"{n} {v(n)}" for n in LIBRARIES)
+    return f"{libs}; python {sys.version_info[0]}.{sys.version_info[1]}; format {FORMAT}"
 
 
 def source_key(extra_files: tuple[str, ...] = ()) -> str:
@@ -147,6 +164,62 @@ def source_key(extra_files: tuple[str, ...] = ()) -> str:
         h.update(p.name.encode())
         h.update(_file_digest(str(p)).encode())
     return h.hexdigest()
+
+
+def package_files() -> tuple[str, ...]:
+    """Every source and model file of the package (``*.py``, ``*.toml``), sorted: the key of
+    a result computed from all of it (:func:`computed`)."""
+    return tuple(
+        str(p)
+        for p in sorted(_PKG.rglob("*"))
+        if p.suffix in (".py", ".toml") and "__pycache__" not in p.parts
+    )
+
+
+def computed(name: str, compute: Callable[[], Any]) -> Any:
+    """``compute()``, kept on disk as JSON under the hash of the whole package and :data:`LIBRARIES`.
+
+    For results that follow from the package's source alone (no argument, no file of the
+    user), such as the reproduction rows: a process with today's source and libraries reads
+    them instead of computing them again.  A value is stored only if it reads back equal
+    (JSON data: no tuple, no NaN); an entry of other source is never used.
+
+    Parameters
+    ----------
+    name : str
+        Entry name (unique per result).
+    compute : callable
+        ``() -> value`` (JSON data: dicts, lists, strings, numbers, booleans, None).
+
+    Examples
+    --------
+    >>> from qcar_sym.diskcache import computed
+    >>> computed("example.sum", lambda: {"total": 1 + 2})
+    {'total': 3}
+    """
+    files = package_files()
+    key = source_key(files)
+    payload = load(name, key, "json")
+    if payload is not None:
+        try:
+            value = json.loads(payload["json"])
+        except (TypeError, ValueError, RecursionError):  # not data we wrote: compute again
+            STATS.rebuilt += 1
+        else:
+            STATS.hits += 1
+            return value
+    STATS.misses += 1
+    value = compute()
+    try:
+        text = json.dumps(value, allow_nan=False)  # the text keeps the order of dict keys
+        same = json.loads(text) == value
+    except (TypeError, ValueError, RecursionError):
+        same = False
+    if same:
+        store(name, key, {"json": text}, files)
+    else:
+        STATS.unstored += 1
+    return value
 
 
 def entry_name(name: str, key: str) -> str:
@@ -171,8 +244,9 @@ def _read(path: Path) -> dict | None:
 def load(name: str, key: str, field: str = "source") -> dict | None:
     """The stored payload of ``name`` under ``key``, or None (absent or unusable).
 
-    ``field`` is the member the payload must have: ``"source"`` (a kernel, a string) or
-    ``"value"`` (a derived value of :func:`persistent`).
+    ``field`` is the member the payload must have: ``"source"`` (a kernel, a string),
+    ``"value"`` (a derived value of :func:`persistent`) or ``"json"`` (a result of
+    :func:`computed`, JSON text).
 
     Parameters
     ----------
@@ -181,7 +255,7 @@ def load(name: str, key: str, field: str = "source") -> dict | None:
     key : str
         Cache key.
     field : str
-        ``"source"`` or ``"value"``.
+        ``"source"``, ``"value"`` or ``"json"``.
     """
     path = directory() / entry_name(name, key)
     if not os.path.lexists(path):

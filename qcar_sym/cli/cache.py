@@ -43,7 +43,7 @@ def run(args) -> int:
     print(
         f"entries: {i.entries} ({i.current} of today's source, {i.stale} stale{unreadable}), {i.bytes} bytes"
     )
-    print(f"source key: {i.key[:16]} (hash of the deriving source, SymPy and Python versions)")
+    print(f"source key: {i.key[:16]} (hash of the deriving source and the library and Python versions)")
     for name in i.names:
         print(f"  {name}")
     return 0

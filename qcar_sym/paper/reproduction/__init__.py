@@ -678,8 +678,10 @@ def all_specs() -> list[Spec]:
 def all_rows() -> list[dict]:
     """Rows of every topic module, ordered by each module's ``ORDER`` (fresh copies).
 
-    The rows are computed once per process (the table is a pure function of the
-    source); every call returns its own copy.
+    The table is a pure function of the package's source and libraries, so it is computed
+    once per source: kept on disk (:func:`qcar_sym.diskcache.computed`, keyed on every file
+    of the package and the library versions) and in memory; every call returns its own
+    copy.  ``python -m qcar_sym cache clear`` makes the next call compute it again.
     """
     import copy
 
@@ -688,4 +690,6 @@ def all_rows() -> list[dict]:
 
 @cache
 def _rows_once() -> list[dict]:
-    return [s.row() for s in all_specs()]
+    from qcar_sym.diskcache import computed
+
+    return computed("paper.reproduction.rows", lambda: [s.row() for s in all_specs()])
