@@ -15,7 +15,7 @@ import pkgutil
 import sys
 
 from .. import __version__
-from .common import Parser
+from .common import _NUMBER, Parser
 
 __all__ = ["build_parser", "main"]
 
@@ -69,35 +69,16 @@ def _fail(msg: str) -> int:
     return 2
 
 
-def _looks_like_number(text: str) -> bool:
-    from .common import ascii_float
-
-    try:
-        ascii_float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def _join_negative_values(argv: list[str]) -> list[str]:
     """``--m1 -inf`` -> ``--m1=-inf``: argparse takes ``-inf`` or ``-1e5`` for a flag otherwise."""
-    out = []
-    i = 0
-    while i < len(argv):
-        tok = argv[i]
-        nxt = argv[i + 1] if i + 1 < len(argv) else None
-        if (
-            tok.startswith("--")
-            and "=" not in tok
-            and nxt is not None
-            and nxt.startswith("-")
-            and _looks_like_number(nxt)
-        ):
-            out.append(f"{tok}={nxt}")
-            i += 2
-            continue
-        out.append(tok)
-        i += 1
+    out: list[str] = []
+    for tok in argv:
+        flag = out[-1] if out else ""
+        negative = tok.startswith("-") and _NUMBER.fullmatch(tok.strip())
+        if flag.startswith("--") and "=" not in flag and negative:
+            out[-1] = f"{flag}={tok}"
+        else:
+            out.append(tok)
     return out
 
 

@@ -1,12 +1,10 @@
-"""``optimise --model`` and ``simulate --model``: the generic paths of the two commands.
+"""The generic path of ``optimise --model`` and the model flags of ``simulate``.
 
 ``optimise --model NAME --vary NAME=LO:HI ... [--limit OUTPUT=MAX ...]`` minimises the
 exact random-road RMS of ``--objective-output`` (default: the model's first RMS output)
 over the varied parameters; ``--model quarter`` without ``--vary`` uses the eq. 33 box and
-limits (passed in from the paper's data here, at the command line, not by the core), and
-``--limit`` adds to those limits.  Its JSON is the one object of ``optimise --json``
-(:mod:`._optimise_json`).  ``add_simulate_options`` adds ``simulate``'s model flags (the
-command itself, :mod:`qcar_sym.cli.simulate`, runs every model through one path).
+limits (the paper's data, passed in here at the command line, not by the core) plus
+``--limit``.  Its JSON is the one object of ``optimise --json`` (:mod:`._optimise_json`).
 """
 
 from __future__ import annotations

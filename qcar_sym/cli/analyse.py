@@ -1,18 +1,11 @@
 """``analyse``: analysis of one car as text or one JSON object (``--json``).
 
-Text and JSON print the same object, the same with or without ``--model quarter``; the
-text is :func:`qcar_sym.analysis.model_summary.summary_text`, one renderer for every
-model.  The JSON keys are a public contract (docs/reference.md): add, never rename.  With or without
-``--model quarter``, ``--ct`` or ``--param``, one object whose keys depend on the model
-only (:func:`_analysis_object`), computed by the model family
-(:func:`qcar_sym.analysis.model_summary.analyse_model`).  ``rms`` holds the stationary
-RMS responses on a random road (sec. 10): ``{"exact", "infinite", "tracks", "paper"}``,
-for the quarter car with keys ``body_acc_m_s2``, ``suspension_travel_m``,
-``tyre_load_ratio``, at the road of ``--road-coefficient R`` (default 6.5e-6, the
-paper's) or ``--road iso8608:A..H`` and ``--speed V`` (default 40 m/s); ``road`` states
-that road (intensity q = pi R V [m^2/s]; the key of the road not given is null).  An
-undamped car (cs = 0) has no stationary RMS: ``rms`` is null, or an error (exit 2) when
-a road was asked for explicitly.
+One object for the flags (:func:`_analysis_object`) whose keys depend on the model only,
+computed by :func:`qcar_sym.analysis.model_summary.analyse_model` and printed as JSON or
+as :func:`~qcar_sym.analysis.model_summary.summary_text`.  ``rms`` holds the stationary
+RMS responses on a random road (sec. 10) at q = pi R V [m^2/s] (``--road-coefficient R``,
+default 6.5e-6 m, or ``--road iso8608:A..H``; ``--speed V``, default 40 m/s); ``road``
+states that road.  The JSON keys are a public contract (docs/reference.md): add, never rename.
 """
 
 from __future__ import annotations
@@ -67,24 +60,13 @@ def _road(args) -> dict:
             raise _road_flag(args)  # Gq(n0) = R / (2 pi n0^2) or q = pi R V overflows
     elif not math.isfinite(math.pi * 2 * math.pi * psd.N0**2 * args.speed):
         raise _road_flag(args)
-    return _road_of(args)
-
-
-def _road_of(args) -> dict:
-    from qcar_sym.paper import printed_rms as paper_rms
-    from qcar_sym.road import psd as road
-    from qcar_sym.road.psd import intensity
-
     if args.road is not None and args.road_coefficient is not None:
         raise InputError("give either --road or --road-coefficient, not both")
     if args.road is not None:
-        gq = road.parse_road(args.road)
-        q = intensity(args.speed, gq_n0=gq)
-        r = None
+        gq, r = psd.parse_road(args.road), None
+        q = psd.intensity(args.speed, gq_n0=gq)
     else:
-        r = paper_rms.PAPER_R if args.road_coefficient is None else args.road_coefficient
-        q = intensity(args.speed, road_coefficient=r)
-        gq = road.gq_from_coefficient(r)
+        q, gq = psd.intensity(args.speed, road_coefficient=r), psd.gq_from_coefficient(r)
     return {"q_m2_s": q, "speed_m_s": args.speed, "road": args.road, "road_coefficient_m": r, "gq_n0_m3": gq}
 
 
@@ -174,10 +156,6 @@ def _analysis_object(args) -> dict:
 
 def run(args) -> int:
     """Run ``qcar_sym analyse``; returns the exit code.
-
-    One object for the flags (:func:`_analysis_object`), the same with or without
-    ``--model``: printed as JSON (``--json``) or as the one text of any model
-    (:func:`qcar_sym.analysis.model_summary.summary_text`).
 
     Parameters
     ----------

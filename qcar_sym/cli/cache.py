@@ -22,13 +22,9 @@ def run(args) -> int:
     from .. import diskcache as disk
     from .. import models  # noqa: F401 (registers the models whose entries are current)
 
-    if args.action == "prune":
-        n = disk.prune()
-        print(f"removed {n} stale cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
-        return 0
-    if args.action == "clear":
-        n = disk.clear()
-        print(f"removed {n} cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
+    if args.action != "info":
+        n, stale = (disk.prune(), "stale ") if args.action == "prune" else (disk.clear(), "")
+        print(f"removed {n} {stale}cache entr{'y' if n == 1 else 'ies'} from {disk.directory()}")
         return 0
     i = disk.info()
     if args.json:

@@ -39,14 +39,11 @@ def _list_text(model) -> str:
         group = [r for r in rows if r["kind"] == kind]
         if not group:
             continue
-        lines.append("")
-        lines.append(f"{title} (names: {' '.join(group[0]['names'])})")
+        lines += ["", f"{title} (names: {' '.join(group[0]['names'])})"]
         conventions = {r["convention"] for r in group}
-        if len(conventions) == 1:
+        show = len(conventions) > 1
+        if not show:
             lines.append(f"  {conventions.pop()}")
-            show = False
-        else:
-            show = True
         width = max(len(r["key"]) for r in group)
         dwidth = max(len(r["dimension"]) for r in group) + 2
         for r in group:

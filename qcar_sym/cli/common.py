@@ -296,17 +296,14 @@ def choice(flag: str, names):
     return parse
 
 
-def _parameter_type(name: str, check=check_parameter):
-    """argparse type of the flag ``--NAME`` of a model parameter.
-
-    ``check(name, value) -> float`` validates (raising :class:`InputError`); default the
-    quarter car's ranges (:func:`qcar_sym.models.params.check_parameter`).
-    """
+def _parameter_type(name: str):
+    """argparse type of the flag ``--NAME`` of a quarter-car parameter, validated by
+    :func:`qcar_sym.models.params.check_parameter`."""
 
     def parse(text: str) -> float:
         v = _float(text)
         try:
-            return check(name, v)
+            return check_parameter(name, v)
         except InputError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
 
@@ -314,38 +311,22 @@ def _parameter_type(name: str, check=check_parameter):
     return parse
 
 
-def _add_parameter_flags(group, names, describe, range_of, check=check_parameter) -> None:
-    """One ``--NAME`` flag per name: ``describe(name)`` is its help, ``range_of(name)`` its range
-    text, ``check(name, value)`` its validation (see :func:`_parameter_type`).
-
-    Flags are built from the list (another model adds its own names, not copies of flags).
-    """
-    for name in names:
-        group.add_argument(
-            f"--{name}",
-            type=_parameter_type(name, check),
-            metavar=name.upper(),
-            help=f"{describe(name)}, {range_of(name)}",
-        )
-
-
-def add_car_options(p: argparse.ArgumentParser, names=PARAMETERS) -> None:
+def add_car_options(p: argparse.ArgumentParser) -> None:
     """``--params FILE`` and ``--m1 .. --k2`` (default: paper Tab. 1), each help with its range.
 
     Parameters
     ----------
     p : argparse.ArgumentParser
-    names : sequence of str
-        The parameter names.
     """
     g = p.add_argument_group("car parameters (default: paper Tab. 1)")
-    g.add_argument("--params", metavar="FILE", help=f"JSON file with {', '.join(names)}")
-    _add_parameter_flags(
-        g,
-        names,
-        lambda n: info(n).meaning,
-        lambda n: range_text(n).replace(", finite", ""),
-    )
+    g.add_argument("--params", metavar="FILE", help=f"JSON file with {', '.join(PARAMETERS)}")
+    for name in PARAMETERS:
+        g.add_argument(
+            f"--{name}",
+            type=_parameter_type(name),
+            metavar=name.upper(),
+            help=f"{info(name).meaning}, {range_text(name).replace(', finite', '')}",
+        )
 
 
 def _car_from_file(path: str) -> QuarterCar:
@@ -400,20 +381,21 @@ def vehicle_out_of_range(vehicle, what: str, why: str | None = None) -> InputErr
     why : str, optional
         Instead of "``what`` not finite", the reason floating point does not resolve the result.
     """
+    d = vehicle.as_dict()
     spread = {
-        p.name: abs(math.log10(vehicle.as_dict()[p.name]) - math.log10(p.default))
+        p.name: abs(math.log10(d[p.name]) - math.log10(p.default))
         for p in vehicle.model.parameters
-        if p.default > 0 and vehicle.as_dict()[p.name] > 0
+        if p.default > 0 and d[p.name] > 0
     }
     name = max(spread, key=spread.get)
-    p = next(p for p in vehicle.model.parameters if p.name == name)
+    p = vehicle.model.parameter(name)
     if why is not None:
         return InputError(
-            f"{name} = {vehicle.as_dict()[name]:g} {p.unit} is out of range: {why}; keep {name} within a "
+            f"{name} = {d[name]:g} {p.unit} is out of range: {why}; keep {name} within a "
             f"few decades of its default {p.default:g} {p.unit}"
         )
     return InputError(
-        f"--param {name}={vehicle.as_dict()[name]:g} is outside the range the model can evaluate in "
+        f"--param {name}={d[name]:g} is outside the range the model can evaluate in "
         f"floating point ({what} not finite); keep --param {name} within a few decades of its default "
         f"{p.default:g} {p.unit}"
     )

@@ -1,15 +1,8 @@
 """``optimise``: eq. 32-33 design optimisation by SQP (SLSQP) or a GA (pymoo), as JSON.
 
-Prints one JSON object whose keys do not depend on the flags (:mod:`._optimise_json`):
-the method, the optimum ``x`` (m1, m2, cs, k1, k2; SI) and ``parameters`` (every parameter
-of the model), the objective's value (``objective``, also ``objective_m_s2``,
-``objective_value``) and output (``objective_output``), the exact RMS at the optimum
-(``rms``: ``body_acc``, ``suspension_travel``, ``tyre_load_ratio`` and the unit-suffixed
-``body_acc_m_s2``, ``suspension_travel_m``), ``constraints`` (``{output: {"rms",
-"limit"}}``) and their ``constraint_margins``, ``feasible``, iteration/evaluation counts
-and ``history_length`` (entries of the convergence history).
-Exit 0 for a feasible optimum; 1 when no design meets the constraints (``INFEASIBLE`` on
-stderr; the JSON, or the text, of the least-infeasible design is still printed)."""
+Prints one JSON object whose keys do not depend on the flags (:mod:`._optimise_json`,
+docs/reference.md).  Exit 0 for a feasible optimum; 1 when no design meets the constraints
+(``INFEASIBLE`` on stderr; the JSON, or the text, of the least-infeasible design is still printed)."""
 
 from __future__ import annotations
 
@@ -71,20 +64,14 @@ def register(sub) -> None:
         required=True,
         help="sqp (SLSQP, scaled, exact gradients) or ga (pymoo); any case",
     )
-    p.add_argument(
-        "--objective",
-        type=choice("--objective", VARIANTS),
-        metavar="{exact,paper}",
-        default="exact",
-        help="exact (the exact RMS) or paper (eq. 32 as printed); default exact",
-    )
-    p.add_argument(
-        "--constraints",
-        type=choice("--constraints", VARIANTS),
-        metavar="{exact,paper}",
-        default="exact",
-        help="exact (the exact RMS) or paper (eq. 30-31 as printed); default exact",
-    )
+    for flag, printed in (("--objective", "eq. 32"), ("--constraints", "eq. 30-31")):
+        p.add_argument(
+            flag,
+            type=choice(flag, VARIANTS),
+            metavar="{exact,paper}",
+            default="exact",
+            help=f"exact (the exact RMS) or paper ({printed} as printed); default exact",
+        )
     p.add_argument("--seed", type=seed_type, help=f"GA seed, 0..{MAX_SEED} (default 1)")
     p.add_argument(
         "--pop-size",

@@ -2,10 +2,7 @@
 
 Every model runs through :mod:`qcar_sym.simulation.model_simulate`; ``--json`` prints one
 object per model whose keys do not depend on the other flags (``--model quarter``, ``--ct``,
-``--param`` change values, never keys): ``model``, ``metrics`` (the quarter car's summary
-keys, ``null`` for a model without them, then ``<output>_rms``/``_peak`` of every output and
-``<actuator>_rms_N``/``_peak_N``), ``road``, ``controller``, ``speed_m_s``, ``duration_s``,
-``fs_Hz``, ``seed``, ``tracks``, ``parameters``.  The JSON keys are a public contract
+``--param`` change values, never keys; :func:`_metrics`).  The JSON keys are a public contract
 (docs/reference.md): add, never rename.
 """
 
@@ -151,6 +148,23 @@ def check_sampling(args) -> None:
             f"--duration * --fs = {n:g} samples is out of range: must be <= {MAX_SAMPLES:g} "
             f"(e.g. --duration <= {MAX_SAMPLES / args.fs:g} s at --fs {args.fs:g})"
         )
+
+
+def add_sampling_options(p, prefix: str = "") -> None:
+    """``--speed``, ``--duration`` and ``--fs`` (``simulate`` and ``sweep``).
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+    prefix : str
+        Put before the flag's name in its range error (``"--"``: ``--speed = ...``).
+    """
+    for flag, unit, default, text in (
+        ("speed", "m/s", None, "speed V [m/s] > 0 (default 10, iso8608 20)"),
+        ("duration", "s", 10.0, f"duration [s] > 0 (default 10); duration * fs <= {MAX_SAMPLES:g} samples"),
+        ("fs", "Hz", 1000.0, f"controller sample rate [Hz] > {MIN_FS:g} (default 1000)"),
+    ):
+        p.add_argument(f"--{flag}", type=positive(prefix + flag, unit), default=default, help=text)
 
 
 def _check_args(args) -> None:
@@ -337,9 +351,6 @@ def run(args) -> int:
     return 0
 
 
-_positive = positive("value", "")  # kept for importers
-
-
 def register(sub) -> None:
     """Add the ``simulate`` command and its flags.
 
@@ -370,24 +381,7 @@ def register(sub) -> None:
         type=lambda text: text.strip().lower(),
         help="passive | fuzzy | skyhook | lqr, any case (default passive)",
     )
-    p.add_argument(
-        "--speed",
-        type=positive("speed", "m/s"),
-        default=None,
-        help="speed V [m/s] > 0 (default 10, iso8608 20)",
-    )
-    p.add_argument(
-        "--duration",
-        type=positive("duration", "s"),
-        default=10.0,
-        help=f"duration [s] > 0 (default 10); duration * fs <= {MAX_SAMPLES:g} samples",
-    )
-    p.add_argument(
-        "--fs",
-        type=positive("fs", "Hz"),
-        default=1000.0,
-        help=f"controller sample rate [Hz] > {MIN_FS:g} (default 1000)",
-    )
+    add_sampling_options(p)
     p.add_argument(
         "--seed", type=seed_type, default=0, help=f"seed of the random road, 0..{MAX_SEED} (default 0)"
     )

@@ -9,8 +9,9 @@ import json
 import sys
 
 from ..errors import InputError
-from ._model_options import check_repeated, name_range
-from .common import MAX_SEED, check_finite, check_writable, int_in_range, positive
+from ._model_options import _model_name, _param, check_repeated, model_file, name_range
+from .common import MAX_SEED, check_finite, check_writable, int_in_range
+from .simulate import add_sampling_options, check_sampling
 
 ORDER = 55
 
@@ -20,24 +21,16 @@ MAX_DESIGNS = 100_000
 MAX_SEEDS = 10_000
 
 
-class _Progress:
+def _progress(done, total, width=30):
     """A one-line bar on stderr: simulations done of the total."""
-
-    def __init__(self, width=30):
-        self.width = width
-
-    def __call__(self, done, total):
-        k = int(self.width * done / total)
-        err = sys.stderr
-        err.write(f"\rsweep: [{'#' * k}{'.' * (self.width - k)}] {done}/{total} simulations")
-        if done == total:
-            err.write("\n")
-        err.flush()
+    k = int(width * done / total)
+    sys.stderr.write(f"\rsweep: [{'#' * k}{'.' * (width - k)}] {done}/{total} simulations")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
 
 
 def _check_args(args) -> None:
-    from .simulate import check_sampling
-
     check_sampling(args)
     check_repeated(args)
     names = [n for n, _ in args.vary]
@@ -82,7 +75,7 @@ def run(args) -> int:
     for name, _ in args.vary:
         if name in fixed:
             raise InputError(f"--vary {name} and --param {name}: a parameter is either varied or fixed")
-    progress = _Progress() if (args.progress or sys.stderr.isatty()) else None
+    progress = _progress if (args.progress or sys.stderr.isatty()) else None
     try:
         table = sweep(
             model,
@@ -164,7 +157,7 @@ def _add_design_arguments(p, models) -> None:
         help=f"{' | '.join(models)} (default quarter)",
     )
     one.add_argument(
-        "--model-file", dest="model", type=_model_file, metavar="PATH", help="a TOML model file of your own"
+        "--model-file", dest="model", type=model_file, metavar="PATH", help="a TOML model file of your own"
     )
     p.add_argument(
         "--vary",
@@ -216,24 +209,7 @@ def _add_road_arguments(p) -> None:
     """The road, the controller and the time grid of every simulation."""
     p.add_argument("--road", required=True, help="bump | step | sine | iso8608:A..H")
     p.add_argument("--controller", required=True, help="passive | fuzzy | skyhook | lqr")
-    p.add_argument(
-        "--speed",
-        type=positive("--speed", "m/s"),
-        default=None,
-        help="speed V [m/s] > 0 (default 10, iso8608 20)",
-    )
-    p.add_argument(
-        "--duration",
-        type=positive("--duration", "s"),
-        default=10.0,
-        help="duration [s] > 0 (default 10); duration * fs <= 1e+06 samples",
-    )
-    p.add_argument(
-        "--fs",
-        type=positive("--fs", "Hz"),
-        default=1000.0,
-        help="controller sample rate [Hz] > 200 (default 1000)",
-    )
+    add_sampling_options(p, "--")
     p.add_argument(
         "--tracks",
         type=str.lower,
@@ -297,21 +273,3 @@ def _timeout(text):
             f"--scheduler-timeout = {text} is out of range: must be > 0 and <= 3600 s"
         )
     return v
-
-
-def _model_name(text):
-    from ._model_options import _model_name as parse
-
-    return parse(text)
-
-
-def _model_file(text):
-    from ._model_options import model_file
-
-    return model_file(text)
-
-
-def _param(text):
-    from ._model_options import _param as parse
-
-    return parse(text)
