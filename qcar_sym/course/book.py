@@ -19,7 +19,7 @@ from pathlib import Path
 from qcar_sym.course.toc import COURSE
 from qcar_sym.io import write_text_atomic
 
-from .notebooks import NotebookFailed, execute
+from .notebooks import NotebookFailed, _error_output, execute
 from .offline import offline_page
 
 __all__ = ["NotebookFailed", "build", "evidence_link", "reference_page", "section_anchors"]
@@ -109,7 +109,7 @@ def _read_stored(path: str | Path):
     for i, c in enumerate(nb.cells):
         if c.cell_type != "code":
             continue
-        err = next((o for o in c.get("outputs", []) if o.get("output_type") == "error"), None)
+        err = _error_output(c)
         if err is not None:
             raise NotebookFailed(
                 f"{path.name}: cell {i} failed: {err.get('ename', 'Error')}: {err.get('evalue', '')} "

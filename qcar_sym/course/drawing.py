@@ -13,7 +13,7 @@ against the springs whatever the model.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import sympy as sp
@@ -172,11 +172,9 @@ def _masses(model) -> dict[str, str]:
 
 def _oriented(elements, level) -> list[_Element]:
     """Each element with ``upper`` the node of the higher level."""
-    out = []
-    for e in elements:
-        flip = level[e.lower] > level[e.upper]
-        out.append(_Element(e.kind, e.label, *((e.lower, e.upper) if flip else (e.upper, e.lower)), e.zero))
-    return out
+    return [
+        replace(e, upper=e.lower, lower=e.upper) if level[e.lower] > level[e.upper] else e for e in elements
+    ]
 
 
 def _draw_elements(ax, elements, level, pos) -> dict[str, list[float]]:

@@ -49,8 +49,7 @@ def damper_split(values: dict, key: str = "zk/zr", parameter: str = "cs", model=
             raise ValueError(f"{parameter} enters {key} non-linearly")
         for part in (e.subs(p, 0), e.coeff(p, 1)):
             out.append(np.array([float(c) for c in sp.Poly(part, s).all_coeffs()]))
-    n0, n1, d0, d1 = out
-    return n0, n1, d0, d1
+    return tuple(out)
 
 
 def limit_magnitude(split, w, limit: str) -> np.ndarray:

@@ -55,14 +55,7 @@ def execute(path: str | Path, timeout: int = 600):
         # The kernel's own stderr (e.g. ipykernel's transport warning) is not ours to show.
         client.execute(stderr=subprocess.DEVNULL)
     except CellExecutionError as exc:
-        cell = next(
-            (
-                i
-                for i, c in enumerate(nb.cells)
-                if any(o.get("output_type") == "error" for o in c.get("outputs", []))
-            ),
-            None,
-        )
+        cell = next((i for i, c in enumerate(nb.cells) if _error_output(c)), None)
         where = f"cell {cell}" if cell is not None else "a cell"
         text = re.sub(r"\x1b\[[0-9;]*m", "", str(exc)).strip()  # drop ANSI colours
         first = text.splitlines()[-1] if text else type(exc).__name__
@@ -71,6 +64,11 @@ def execute(path: str | Path, timeout: int = 600):
         if c.cell_type == "code":
             c.outputs = _coalesce_streams(c.outputs)
     return nb
+
+
+def _error_output(cell):
+    """The first error output of a notebook cell, or None."""
+    return next((o for o in cell.get("outputs", []) if o.get("output_type") == "error"), None)
 
 
 def _coalesce_streams(outputs):

@@ -96,11 +96,6 @@ def offline_page(page: str) -> str:
         page = pattern.sub("", page)
     page = _ANCHOR.sub(_tex_free, page)
     parts = _VERBATIM.split(page)
-    out = []
-    i = 0
-    while i < len(parts):
-        out.append(_MATH.sub(_mathml, parts[i]))
-        if i + 1 < len(parts):
-            out.append(parts[i + 1])
-        i += 3  # split yields (text, element, tag name) triples
-    return "".join(out).replace("</head>", _CSS + "</head>", 1)
+    del parts[2::3]  # split yields (text, element, tag name) triples: text and element stay
+    parts[::2] = [_MATH.sub(_mathml, text) for text in parts[::2]]
+    return "".join(parts).replace("</head>", _CSS + "</head>", 1)
