@@ -20,6 +20,12 @@ from .common import ascii_float
 
 __all__ = ["add_optimise_options", "add_simulate_options", "run_optimise"]
 
+_TRACKS = {
+    "choices": ("independent", "correlated"),
+    "default": "independent",
+    "help": "full car: wheel tracks",
+}
+
 
 def _limit(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
@@ -60,12 +66,7 @@ def add_optimise_options(p: argparse.ArgumentParser) -> None:
         metavar="OUTPUT",
         help="output whose RMS is minimised (default: the model's first RMS output)",
     )
-    g.add_argument(
-        "--tracks",
-        choices=("independent", "correlated"),
-        default="independent",
-        help="full car: wheel tracks",
-    )
+    g.add_argument("--tracks", **_TRACKS)
 
 
 def _eq33_problem(args, q: float) -> dict:
@@ -90,15 +91,8 @@ def run_optimise(args, q: float) -> int:
     variants = (args.objective, args.constraints)
     if variants != ("exact", "exact") and vehicle.model.name != "quarter":
         raise InputError("--objective/--constraints paper apply to the paper's quarter car only")
-    ga_only = [
-        f
-        for f, v in (
-            ("--seed", args.seed),
-            ("--pop-size", args.pop_size),
-            ("--generations", args.generations),
-        )
-        if v is not None
-    ]
+    ga = ("--seed", "--pop-size", "--generations")
+    ga_only = [f for f in ga if getattr(args, f[2:].replace("-", "_")) is not None]
     if args.method == "sqp" and ga_only:
         raise InputError(f"{ga_only[0]} applies to --method ga only (SQP is deterministic, no population)")
     if args.vary:
@@ -179,9 +173,4 @@ def _model_object(res, vehicle, vary: dict, q: float, args) -> dict:
 def add_simulate_options(p: argparse.ArgumentParser) -> None:
     """``--model``, ``--param``, ``--ct`` and ``--tracks`` for ``simulate``."""
     add_model_options(p)
-    p.add_argument(
-        "--tracks",
-        choices=("independent", "correlated"),
-        default="independent",
-        help="full car: wheel tracks",
-    )
+    p.add_argument("--tracks", **_TRACKS)
