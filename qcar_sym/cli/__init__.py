@@ -1,9 +1,9 @@
 """Command line: ``python -m qcar_sym [COMMAND] ...`` (default: ``report``).
 
 Each subcommand lives in its own module of this package and defines ``ORDER`` (its
-place in ``--help``) and ``register(subparsers)``; commands are discovered, so adding
-one touches no other file.  Bad input is one line on stderr with exit code 2; see
-:func:`main` for every exit code.
+place in ``--help``), ``HELP``, ``DESCRIPTION``, ``EPILOG``, ``add_flags(parser)`` and
+``run(args)``; commands are discovered, so adding one touches no other file.  Bad input
+is one line on stderr with exit code 2.
 """
 
 from __future__ import annotations
@@ -60,7 +60,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"qcar_sym {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for mod in _command_modules():
-        mod.register(sub)
+        name = mod.__name__.rsplit(".", 1)[1]
+        cmd = sub.add_parser(name, help=mod.HELP, description=mod.DESCRIPTION, epilog=mod.EPILOG)
+        mod.add_flags(cmd)
+        cmd.set_defaults(func=mod.run)
     return p
 
 
@@ -103,13 +106,10 @@ def _flag_before_command(parser, argv: list[str]) -> str | None:
 
 
 def main(argv=None) -> int:
-    """Run one command; returns the exit code.
+    """Run one command; returns the exit code (listed in ``python -m qcar_sym --help``).
 
-    Exit codes: 0 success; 1 a documented negative answer (e.g. ``optimise`` finds no
-    feasible design, ``book`` a failing notebook); 2 bad input (one line on stderr);
-    130 interrupted (Ctrl-C, one line).  Only the package's own input errors
-    (:class:`qcar_sym.errors.InputError`) and file errors become exit 2: any other
-    exception is a bug and shows its traceback.
+    Only the package's own input errors (:class:`qcar_sym.errors.InputError`) and file
+    errors become exit 2: any other exception is a bug and shows its traceback.
 
     Parameters
     ----------

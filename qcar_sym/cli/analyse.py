@@ -18,6 +18,9 @@ from ._model_options import add_model_options, uses_model_path, vehicle_from_arg
 from .common import add_car_options, car_from_args, check_finite, model_range, positive
 
 ORDER = 20
+HELP = "analysis of one car, as text or one JSON object"
+DESCRIPTION = "Analysis of one car; --json prints one JSON object (with RMS on a random road)."
+EPILOG = "example: python -m qcar_sym analyse --json --road iso8608:C --speed 20"
 
 
 def _road_flag(args, q: float | None = None, unit_variance: float | None = None) -> InputError:
@@ -171,19 +174,13 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``analyse`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``analyse`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "analyse",
-        help="analysis of one car, as text or one JSON object",
-        description="Analysis of one car; --json prints one JSON object (with RMS on a random road).",
-        epilog="example: python -m qcar_sym analyse --json --road iso8608:C --speed 20",
-    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     g = p.add_argument_group("random road (sec. 10; RMS in the JSON key 'rms')")
     g.add_argument(
@@ -208,4 +205,3 @@ def register(sub) -> None:
     )
     add_car_options(p)
     add_model_options(p)
-    p.set_defaults(func=run)

@@ -11,6 +11,15 @@ from ..errors import InputError
 from .common import check_writable
 
 ORDER = 90
+HELP = "execute every notebook and write the HTML book"
+DESCRIPTION = (
+    "Execute every course notebook in order, each in a fresh kernel, and write a static HTML "
+    "book: OUT/index.html (notebook sequence, reproduction table, links) and one page per notebook. "
+    "A failing notebook fails the command with its name and cell. With --stored the pages show "
+    "the outputs stored in the notebooks (the ones strict nbval checks) and only the notebooks "
+    "named by --execute are run."
+)
+EPILOG = "example: python -m qcar_sym book --out build/book"
 
 
 def _notebook_name(text: str) -> str:
@@ -81,25 +90,13 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``book`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``book`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "book",
-        help="execute every notebook and write the HTML book",
-        description=(
-            "Execute every course notebook in order, each in a fresh kernel, and write a static HTML "
-            "book: OUT/index.html (notebook sequence, reproduction table, links) and one page per notebook. "
-            "A failing notebook fails the command with its name and cell. With --stored the pages show "
-            "the outputs stored in the notebooks (the ones strict nbval checks) and only the notebooks "
-            "named by --execute are run."
-        ),
-        epilog="example: python -m qcar_sym book --out build/book",
-    )
     p.add_argument("--out", default="build/book", metavar="DIR", help="output folder (default: build/book)")
     p.add_argument(
         "--notebooks", default="notebooks", metavar="DIR", help="folder of the notebooks (default: notebooks)"
@@ -118,4 +115,3 @@ def register(sub) -> None:
         metavar="NAME",
         help="with --stored: execute this notebook anyway (file name or stem; repeatable)",
     )
-    p.set_defaults(func=run)

@@ -10,6 +10,16 @@ import json
 from dataclasses import asdict
 
 ORDER = 95
+HELP = "the on-disk cache of derived kernels: info, prune or clear"
+DESCRIPTION = (
+    "Derived kernels are stored as generated source, keyed on a hash of the source that "
+    "derives them and the SymPy version. 'info' shows where and what; 'prune' deletes the "
+    "entries of other source (older commits) and unreadable files named like entries, never "
+    "an entry of today's source; 'clear' deletes all entries (they are derived "
+    "again when next needed). QCAR_SYM_CACHE_DIR overrides the "
+    "directory."
+)
+EPILOG = "example: python -m qcar_sym cache info"
 
 
 def run(args) -> int:
@@ -45,30 +55,16 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``cache`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``cache`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "cache",
-        help="the on-disk cache of derived kernels: info, prune or clear",
-        description=(
-            "Derived kernels are stored as generated source, keyed on a hash of the source that "
-            "derives them and the SymPy version. 'info' shows where and what; 'prune' deletes the "
-            "entries of other source (older commits) and unreadable files named like entries, never "
-            "an entry of today's source; 'clear' deletes all entries (they are derived "
-            "again when next needed). QCAR_SYM_CACHE_DIR overrides the "
-            "directory."
-        ),
-        epilog="example: python -m qcar_sym cache info",
-    )
     p.add_argument(
         "action",
         choices=("info", "prune", "clear"),
         help="info: show the cache; prune: delete the entries of other source; clear: delete all",
     )
     p.add_argument("--json", action="store_true", help="info as one JSON object")
-    p.set_defaults(func=run)

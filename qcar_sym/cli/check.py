@@ -14,8 +14,15 @@ import json
 from ..errors import InputError
 
 ORDER = 60
+HELP = "check a formula of your own against the model's derivation"
+DESCRIPTION = (
+    "Check a formula (a transfer function, an equation-of-motion residual, an entry of "
+    "M, C, K or an RMS variance) against the symbolic derivation: exact equality, "
+    "dimensions term by term, and a numeric check at seeded random parameter points. "
+    "Exit 0 equal (proved), 1 different, 2 bad input, 3 agrees numerically but not proven."
+)
 
-_EPILOG = """\
+EPILOG = """\
 The formula is Python syntax: numbers, the names --list gives, s, pi, + - * / **,
 parentheses and sqrt(...); write an equation as lhs - rhs, and put -- before a
 formula that starts with '-'.  Decimals are read exactly as typed (0.1 is 1/10).
@@ -99,25 +106,14 @@ def _model_names() -> tuple[str, ...]:
     return tuple(dict.fromkeys(["quarter", *(n for n in names() if get(n).symbolic)]))
 
 
-def register(sub) -> None:
-    """Add the ``check`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``check`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "check",
-        help="check a formula of your own against the model's derivation",
-        description=(
-            "Check a formula (a transfer function, an equation-of-motion residual, an entry of "
-            "M, C, K or an RMS variance) against the symbolic derivation: exact equality, "
-            "dimensions term by term, and a numeric check at seeded random parameter points. "
-            "Exit 0 equal (proved), 1 different, 2 bad input, 3 agrees numerically but not proven."
-        ),
-        epilog=_EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
+    p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.add_argument("expr", nargs="?", metavar="EXPR", help="the formula, in quotes")
     p.add_argument(
         "--against", metavar="QUANTITY", help="quantity key from --list, e.g. zk/zr, eom.zk, M[1,1]"
@@ -127,4 +123,3 @@ def register(sub) -> None:
     one.add_argument("--model-file", metavar="PATH", help="a TOML model file of your own (a symbolic model)")
     p.add_argument("--list", action="store_true", help="list the quantities of the model")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)

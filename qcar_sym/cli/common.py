@@ -15,7 +15,6 @@ from ..errors import SMALLEST, InputError, too_small_text
 
 __all__ = [
     "MAX_SEED",
-    "InputError",
     "Parser",
     "add_car_options",
     "ascii_float",

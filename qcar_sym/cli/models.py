@@ -6,6 +6,12 @@ from __future__ import annotations
 import json
 
 ORDER = 15
+HELP = "the vehicle models, one model's parameter table, or a model file checked"
+DESCRIPTION = (
+    "List the vehicle models; with a NAME or a model FILE (TOML), its parameter table "
+    "(meaning, unit, default, range, source); with --check FILE, the file checked and summarised."
+)
+EPILOG = "example: python -m qcar_sym models half --json (a file: models --check my-car.toml)"
 
 
 def _listing(args) -> int:
@@ -85,22 +91,15 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``models`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``models`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
     from ..models import names
 
-    p = sub.add_parser(
-        "models",
-        help="the vehicle models, one model's parameter table, or a model file checked",
-        description="List the vehicle models; with a NAME or a model FILE (TOML), its parameter table "
-        "(meaning, unit, default, range, source); with --check FILE, the file checked and summarised.",
-        epilog="example: python -m qcar_sym models half --json (a file: models --check my-car.toml)",
-    )
     p.add_argument(
         "name", nargs="?", metavar="NAME|FILE", help=f"a model name ({', '.join(names())}) or a model file"
     )
@@ -110,4 +109,3 @@ def register(sub) -> None:
         action="store_true",
         help="check the model file (units, formulas, energies) and summarise it",
     )
-    p.set_defaults(func=run)

@@ -11,6 +11,14 @@ from ._model_commands import add_optimise_options, run_optimise
 from .common import MAX_SEED, choice, int_in_range, positive, seed_type
 
 ORDER = 40
+HELP = "optimise the design (eq. 32-33) by SQP or a genetic algorithm"
+DESCRIPTION = (
+    "Minimise RMS body acceleration subject to the eq. 33 constraints and bounds. The GA "
+    "defaults to population 40 x 60 generations (the reproduction table and notebook 07 run "
+    "30 x 40, seed 1). Exit 1 (INFEASIBLE on stderr, the least-infeasible design still "
+    "printed) when no design meets the constraints, e.g. --constraints paper."
+)
+EPILOG = "example: python -m qcar_sym optimise --method ga --seed 3 --json"
 
 METHODS = ("sqp", "ga")
 VARIANTS = ("exact", "paper")
@@ -39,24 +47,13 @@ def run(args) -> int:
     return run_optimise(args, q)
 
 
-def register(sub) -> None:
-    """Add the ``optimise`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``optimise`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "optimise",
-        help="optimise the design (eq. 32-33) by SQP or a genetic algorithm",
-        description=(
-            "Minimise RMS body acceleration subject to the eq. 33 constraints and bounds. The GA "
-            "defaults to population 40 x 60 generations (the reproduction table and notebook 07 run "
-            "30 x 40, seed 1). Exit 1 (INFEASIBLE on stderr, the least-infeasible design still "
-            "printed) when no design meets the constraints, e.g. --constraints paper."
-        ),
-        epilog="example: python -m qcar_sym optimise --method ga --seed 3 --json",
-    )
     p.add_argument(
         "--method",
         type=choice("--method", METHODS),
@@ -100,4 +97,3 @@ def register(sub) -> None:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_optimise_options(p)
-    p.set_defaults(func=run)

@@ -5,6 +5,9 @@ from __future__ import annotations
 from .common import add_car_options, car_from_args, check_finite, model_range
 
 ORDER = 10
+HELP = "short text report of a car (the default)"
+DESCRIPTION = "Short report: parameters, natural frequencies, poles, transfer functions."
+EPILOG = "example: python -m qcar_sym report --cs 1800"
 
 
 def run(args) -> int:
@@ -26,18 +29,11 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``report`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``report`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "report",
-        help="short text report of a car (the default)",
-        description="Short report: parameters, natural frequencies, poles, transfer functions.",
-        epilog="example: python -m qcar_sym report --cs 1800",
-    )
     add_car_options(p)
-    p.set_defaults(func=run)

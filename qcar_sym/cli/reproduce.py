@@ -8,6 +8,13 @@ from ..errors import InputError
 from .common import check_writable
 
 ORDER = 5
+HELP = "paper-reproduction table (the main job)"
+DESCRIPTION = (
+    "Recompute every number and printed equation of the paper and give each a status "
+    "(reproduced, given, paper-error with its kind, not-reproducible) with a reason and the notebook that shows it. "
+    "Writes OUT/reproduction.json and OUT/reproduction.md atomically."
+)
+EPILOG = "example: python -m qcar_sym reproduce --json > reproduction.json"
 
 
 def run(args) -> int:
@@ -36,23 +43,12 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``reproduce`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``reproduce`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "reproduce",
-        help="paper-reproduction table (the main job)",
-        description=(
-            "Recompute every number and printed equation of the paper and give each a status "
-            "(reproduced, given, paper-error with its kind, not-reproducible) with a reason and the notebook that shows it. "
-            "Writes OUT/reproduction.json and OUT/reproduction.md atomically."
-        ),
-        epilog="example: python -m qcar_sym reproduce --json > reproduction.json",
-    )
     p.add_argument("--json", action="store_true", help="print the rows as JSON instead of the table")
     p.add_argument("--out", default="build", metavar="DIR", help="folder for the two files (default: build)")
-    p.set_defaults(func=run)

@@ -28,6 +28,13 @@ from .common import (
 )
 
 ORDER = 50
+HELP = "closed-loop simulation on a road (passive, fuzzy, skyhook, LQR)"
+DESCRIPTION = (
+    "Closed-loop time simulation of a model (default the quarter car) on a road (bump: half-sine 0.05 m x 2 m; "
+    "step: 0.05 m; sine: 0.01 m sweep 0.5-20 Hz; iso8608:A..H random road), controller sampled "
+    "at --fs with zero-order hold, plant stepped exactly (matrix exponential)."
+)
+EPILOG = "example: python -m qcar_sym simulate --road bump --controller fuzzy --json"
 
 
 #: Largest accepted ``--duration * --fs`` (samples): about 20 s and 200 MB per million.
@@ -351,23 +358,13 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``simulate`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``simulate`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
-    p = sub.add_parser(
-        "simulate",
-        help="closed-loop simulation on a road (passive, fuzzy, skyhook, LQR)",
-        description=(
-            "Closed-loop time simulation of a model (default the quarter car) on a road (bump: half-sine 0.05 m x 2 m; "
-            "step: 0.05 m; sine: 0.01 m sweep 0.5-20 Hz; iso8608:A..H random road), controller sampled "
-            "at --fs with zero-order hold, plant stepped exactly (matrix exponential)."
-        ),
-        epilog="example: python -m qcar_sym simulate --road bump --controller fuzzy --json",
-    )
     p.add_argument(
         "--road",
         required=True,
@@ -389,4 +386,3 @@ def register(sub) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="save the responses as a PNG (path must end in .png)")
     add_car_options(p)
     add_simulate_options(p)
-    p.set_defaults(func=run)

@@ -14,6 +14,17 @@ from .common import MAX_SEED, check_finite, check_writable, int_in_range
 from .simulate import add_sampling_options, check_sampling
 
 ORDER = 55
+HELP = "closed loop over many designs and road seeds (local cores or a dask cluster)"
+DESCRIPTION = (
+    "Run every design (a Latin hypercube or a grid over the --vary ranges, the other "
+    "parameters the model's defaults or --param) on road seeds 0..K-1 in the closed loop, "
+    "in chunks of simulations on local processes or a dask.distributed cluster; print one "
+    "row per simulation (CSV, or --json), or write them to --out chunk by chunk."
+)
+EPILOG = (
+    "example: python -m qcar_sym sweep --vary cs=1000:2500 --vary k1=8000:12000 --designs 8 "
+    "--seeds 4 --road iso8608:C --controller fuzzy --out sweep.csv"
+)
 
 #: Largest number of simulations of one sweep (designs x seeds; grid: N^d x seeds).
 MAX_SIMULATIONS = 1_000_000
@@ -117,33 +128,18 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``sweep`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``sweep`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
     from ..models import names
 
-    p = sub.add_parser(
-        "sweep",
-        help="closed loop over many designs and road seeds (local cores or a dask cluster)",
-        description=(
-            "Run every design (a Latin hypercube or a grid over the --vary ranges, the other "
-            "parameters the model's defaults or --param) on road seeds 0..K-1 in the closed loop, "
-            "in chunks of simulations on local processes or a dask.distributed cluster; print one "
-            "row per simulation (CSV, or --json), or write them to --out chunk by chunk."
-        ),
-        epilog=(
-            "example: python -m qcar_sym sweep --vary cs=1000:2500 --vary k1=8000:12000 --designs 8 "
-            "--seeds 4 --road iso8608:C --controller fuzzy --out sweep.csv"
-        ),
-    )
     _add_design_arguments(p, names())
     _add_road_arguments(p)
     _add_run_arguments(p)
-    p.set_defaults(func=run)
 
 
 def _add_design_arguments(p, models) -> None:
