@@ -1,13 +1,8 @@
 """The executed HTML book: every course notebook run in a fresh kernel, plus an index.
 
 ``python -m qcar_sym book`` writes ``build/book/index.html`` (the notebook sequence, the
-reproduction table and links) and one HTML page per notebook, atomically.  A failing
-notebook stops the build with its name and cell (:class:`NotebookFailed`).
-
-``book --stored`` builds the pages from the outputs stored in the notebooks instead (the
-outputs strict nbval re-executes and compares); ``--execute NAME`` still runs the named
-notebooks in a fresh kernel.  A stored notebook with an error output, or a code cell that
-was never run, fails the build the same way.
+reproduction table and links) and one HTML page per notebook, atomically (:func:`build`;
+``--stored``: the outputs stored in the notebooks, which strict nbval compares).
 """
 
 from __future__ import annotations

@@ -172,30 +172,29 @@ def _cs_for_peak(peak: Callable, target: float = 1.5) -> float:
     return brentq(lambda cs: peak(cs)[1] - target, 300.0, 3000.0, xtol=1e-6)
 
 
-def _q_class_c(speed: float = 20.0) -> float:
+def _q(speed: float = 20.0, road: str = "C") -> float:
+    """White road-velocity intensity of an ISO 8608 class at ``speed`` [m^2/s]."""
     from ..road.psd import iso8608, velocity_intensity
 
-    return velocity_intensity(iso8608("C"), speed)
+    return velocity_intensity(iso8608(road), speed)
 
 
 def _rms(output: str, speed: float = 20.0, road: str = "C", **changes) -> float:
     from ..analysis.road_rms import rms
-    from ..road.psd import iso8608, velocity_intensity
 
-    q = velocity_intensity(iso8608(road), speed)
-    return float(rms(_vehicle(**changes), q, speed, outputs=(output,))[output].value)
+    return float(rms(_vehicle(**changes), _q(speed, road), speed, outputs=(output,))[output].value)
 
 
 def _rms_quadrature() -> float:
     from ..analysis.road_rms import rms_by_quadrature
 
-    return float(rms_by_quadrature(_vehicle(), _q_class_c(), 20.0, outputs=("body_acc",))["body_acc"])
+    return float(rms_by_quadrature(_vehicle(), _q(), 20.0, outputs=("body_acc",))["body_acc"])
 
 
 def _log_sens(row: str, param: str) -> float:
     from ..analysis.model_sensitivity import log_sensitivities
 
-    s = log_sensitivities(_vehicle(), q=_q_class_c(), speed=20.0)
+    s = log_sensitivities(_vehicle(), q=_q(), speed=20.0)
     col = s.parameters.index(param)
     if row == "f_body":
         return float(s.natural_frequencies[0, col])
