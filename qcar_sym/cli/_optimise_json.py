@@ -1,13 +1,10 @@
 """The one JSON object of ``optimise --json``, whichever flags were given.
 
-Both documented schemas in one object (README, "Changelog"): :data:`KEYS` at the top level
-and :data:`PROBLEM_KEYS` in ``problem``, always all of them; a key that does not apply to
-the run is ``null``.  ``objective`` is the number (also ``objective_m_s2`` when the output
-is an acceleration, and ``objective_value``), ``objective_output`` the output's name;
-``constraints`` maps each limited output to ``{"rms", "limit"}`` and ``constraint_margins``
-gives ``RMS / limit - 1`` of each (``"tyre_load_ratio/a - 1"`` and
-``"suspension_travel/b - 1"`` for eq. 33's a and b of the quarter car, ``"OUTPUT/limit - 1"``
-otherwise); ``x`` holds the varied parameters, ``parameters`` every parameter of the model.
+Both documented schemas in one object (README, "Changelog"; docs/reference.md): :data:`KEYS`
+at the top level and :data:`PROBLEM_KEYS` in ``problem``, always all of them; a key that does
+not apply to the run is ``null`` (:func:`optimise_object`).  ``x`` holds the varied
+parameters, ``parameters`` every parameter of the model; ``constraint_margins`` are named
+by :func:`margin_name`.
 """
 
 from __future__ import annotations
