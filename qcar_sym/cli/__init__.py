@@ -1,9 +1,9 @@
 """Command line: ``python -m qcar_sym [COMMAND] ...`` (default: ``report``).
 
 Each subcommand lives in its own module of this package and defines ``ORDER`` (its
-place in ``--help``) and ``register(subparsers)``; commands are discovered, so adding
-one touches no other file.  Bad input is one line on stderr with exit code 2; see
-:func:`main` for every exit code.
+place in ``--help``), ``HELP``, ``DESCRIPTION``, ``EPILOG``, ``add_flags(parser)`` and
+``run(args)``; commands are discovered, so adding one touches no other file.  Bad input
+is one line on stderr with exit code 2.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import pkgutil
 import sys
 
 from .. import __version__
-from .common import Parser
+from .common import _NUMBER, Parser
 
 __all__ = ["build_parser", "main"]
 
@@ -60,7 +60,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"qcar_sym {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for mod in _command_modules():
-        mod.register(sub)
+        name = mod.__name__.rsplit(".", 1)[1]
+        cmd = sub.add_parser(name, help=mod.HELP, description=mod.DESCRIPTION, epilog=mod.EPILOG)
+        mod.add_flags(cmd)
+        cmd.set_defaults(func=mod.run)
     return p
 
 
@@ -69,35 +72,16 @@ def _fail(msg: str) -> int:
     return 2
 
 
-def _looks_like_number(text: str) -> bool:
-    from .common import ascii_float
-
-    try:
-        ascii_float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def _join_negative_values(argv: list[str]) -> list[str]:
     """``--m1 -inf`` -> ``--m1=-inf``: argparse takes ``-inf`` or ``-1e5`` for a flag otherwise."""
-    out = []
-    i = 0
-    while i < len(argv):
-        tok = argv[i]
-        nxt = argv[i + 1] if i + 1 < len(argv) else None
-        if (
-            tok.startswith("--")
-            and "=" not in tok
-            and nxt is not None
-            and nxt.startswith("-")
-            and _looks_like_number(nxt)
-        ):
-            out.append(f"{tok}={nxt}")
-            i += 2
-            continue
-        out.append(tok)
-        i += 1
+    out: list[str] = []
+    for tok in argv:
+        flag = out[-1] if out else ""
+        negative = tok.startswith("-") and _NUMBER.fullmatch(tok.strip())
+        if flag.startswith("--") and "=" not in flag and negative:
+            out[-1] = f"{flag}={tok}"
+        else:
+            out.append(tok)
     return out
 
 
@@ -122,13 +106,10 @@ def _flag_before_command(parser, argv: list[str]) -> str | None:
 
 
 def main(argv=None) -> int:
-    """Run one command; returns the exit code.
+    """Run one command; returns the exit code (listed in ``python -m qcar_sym --help``).
 
-    Exit codes: 0 success; 1 a documented negative answer (e.g. ``optimise`` finds no
-    feasible design, ``book`` a failing notebook); 2 bad input (one line on stderr);
-    130 interrupted (Ctrl-C, one line).  Only the package's own input errors
-    (:class:`qcar_sym.errors.InputError`) and file errors become exit 2: any other
-    exception is a bug and shows its traceback.
+    Only the package's own input errors (:class:`qcar_sym.errors.InputError`) and file
+    errors become exit 2: any other exception is a bug and shows its traceback.
 
     Parameters
     ----------

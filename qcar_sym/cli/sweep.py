@@ -9,10 +9,22 @@ import json
 import sys
 
 from ..errors import InputError
-from ._model_options import check_repeated, name_range
-from .common import MAX_SEED, check_finite, check_writable, int_in_range, positive
+from ._model_options import _model_name, _param, check_repeated, model_file, name_range
+from .common import MAX_SEED, check_finite, check_writable, int_in_range
+from .simulate import add_sampling_options, check_sampling
 
 ORDER = 55
+HELP = "closed loop over many designs and road seeds (local cores or a dask cluster)"
+DESCRIPTION = (
+    "Run every design (a Latin hypercube or a grid over the --vary ranges, the other "
+    "parameters the model's defaults or --param) on road seeds 0..K-1 in the closed loop, "
+    "in chunks of simulations on local processes or a dask.distributed cluster; print one "
+    "row per simulation (CSV, or --json), or write them to --out chunk by chunk."
+)
+EPILOG = (
+    "example: python -m qcar_sym sweep --vary cs=1000:2500 --vary k1=8000:12000 --designs 8 "
+    "--seeds 4 --road iso8608:C --controller fuzzy --out sweep.csv"
+)
 
 #: Largest number of simulations of one sweep (designs x seeds; grid: N^d x seeds).
 MAX_SIMULATIONS = 1_000_000
@@ -20,24 +32,16 @@ MAX_DESIGNS = 100_000
 MAX_SEEDS = 10_000
 
 
-class _Progress:
+def _progress(done, total, width=30):
     """A one-line bar on stderr: simulations done of the total."""
-
-    def __init__(self, width=30):
-        self.width = width
-
-    def __call__(self, done, total):
-        k = int(self.width * done / total)
-        err = sys.stderr
-        err.write(f"\rsweep: [{'#' * k}{'.' * (self.width - k)}] {done}/{total} simulations")
-        if done == total:
-            err.write("\n")
-        err.flush()
+    k = int(width * done / total)
+    sys.stderr.write(f"\rsweep: [{'#' * k}{'.' * (width - k)}] {done}/{total} simulations")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
 
 
 def _check_args(args) -> None:
-    from .simulate import check_sampling
-
     check_sampling(args)
     check_repeated(args)
     names = [n for n, _ in args.vary]
@@ -82,7 +86,7 @@ def run(args) -> int:
     for name, _ in args.vary:
         if name in fixed:
             raise InputError(f"--vary {name} and --param {name}: a parameter is either varied or fixed")
-    progress = _Progress() if (args.progress or sys.stderr.isatty()) else None
+    progress = _progress if (args.progress or sys.stderr.isatty()) else None
     try:
         table = sweep(
             model,
@@ -124,33 +128,18 @@ def run(args) -> int:
     return 0
 
 
-def register(sub) -> None:
-    """Add the ``sweep`` command and its flags.
+def add_flags(p) -> None:
+    """Add the flags of the ``sweep`` command.
 
     Parameters
     ----------
-    sub : argparse subparsers action
+    p : argparse.ArgumentParser
     """
     from ..models import names
 
-    p = sub.add_parser(
-        "sweep",
-        help="closed loop over many designs and road seeds (local cores or a dask cluster)",
-        description=(
-            "Run every design (a Latin hypercube or a grid over the --vary ranges, the other "
-            "parameters the model's defaults or --param) on road seeds 0..K-1 in the closed loop, "
-            "in chunks of simulations on local processes or a dask.distributed cluster; print one "
-            "row per simulation (CSV, or --json), or write them to --out chunk by chunk."
-        ),
-        epilog=(
-            "example: python -m qcar_sym sweep --vary cs=1000:2500 --vary k1=8000:12000 --designs 8 "
-            "--seeds 4 --road iso8608:C --controller fuzzy --out sweep.csv"
-        ),
-    )
     _add_design_arguments(p, names())
     _add_road_arguments(p)
     _add_run_arguments(p)
-    p.set_defaults(func=run)
 
 
 def _add_design_arguments(p, models) -> None:
@@ -164,7 +153,7 @@ def _add_design_arguments(p, models) -> None:
         help=f"{' | '.join(models)} (default quarter)",
     )
     one.add_argument(
-        "--model-file", dest="model", type=_model_file, metavar="PATH", help="a TOML model file of your own"
+        "--model-file", dest="model", type=model_file, metavar="PATH", help="a TOML model file of your own"
     )
     p.add_argument(
         "--vary",
@@ -216,24 +205,7 @@ def _add_road_arguments(p) -> None:
     """The road, the controller and the time grid of every simulation."""
     p.add_argument("--road", required=True, help="bump | step | sine | iso8608:A..H")
     p.add_argument("--controller", required=True, help="passive | fuzzy | skyhook | lqr")
-    p.add_argument(
-        "--speed",
-        type=positive("--speed", "m/s"),
-        default=None,
-        help="speed V [m/s] > 0 (default 10, iso8608 20)",
-    )
-    p.add_argument(
-        "--duration",
-        type=positive("--duration", "s"),
-        default=10.0,
-        help="duration [s] > 0 (default 10); duration * fs <= 1e+06 samples",
-    )
-    p.add_argument(
-        "--fs",
-        type=positive("--fs", "Hz"),
-        default=1000.0,
-        help="controller sample rate [Hz] > 200 (default 1000)",
-    )
+    add_sampling_options(p, "--")
     p.add_argument(
         "--tracks",
         type=str.lower,
@@ -297,21 +269,3 @@ def _timeout(text):
             f"--scheduler-timeout = {text} is out of range: must be > 0 and <= 3600 s"
         )
     return v
-
-
-def _model_name(text):
-    from ._model_options import _model_name as parse
-
-    return parse(text)
-
-
-def _model_file(text):
-    from ._model_options import model_file
-
-    return model_file(text)
-
-
-def _param(text):
-    from ._model_options import _param as parse
-
-    return parse(text)

@@ -1,13 +1,8 @@
 """The executed HTML book: every course notebook run in a fresh kernel, plus an index.
 
 ``python -m qcar_sym book`` writes ``build/book/index.html`` (the notebook sequence, the
-reproduction table and links) and one HTML page per notebook, atomically.  A failing
-notebook stops the build with its name and cell (:class:`NotebookFailed`).
-
-``book --stored`` builds the pages from the outputs stored in the notebooks instead (the
-outputs strict nbval re-executes and compares); ``--execute NAME`` still runs the named
-notebooks in a fresh kernel.  A stored notebook with an error output, or a code cell that
-was never run, fails the build the same way.
+reproduction table and links) and one HTML page per notebook, atomically (:func:`build`;
+``--stored``: the outputs stored in the notebooks, which strict nbval compares).
 """
 
 from __future__ import annotations
@@ -19,7 +14,7 @@ from pathlib import Path
 from qcar_sym.course.toc import COURSE
 from qcar_sym.io import write_text_atomic
 
-from .notebooks import NotebookFailed, execute
+from .notebooks import NotebookFailed, _error_output, execute
 from .offline import offline_page
 
 __all__ = ["NotebookFailed", "build", "evidence_link", "reference_page", "section_anchors"]
@@ -109,7 +104,7 @@ def _read_stored(path: str | Path):
     for i, c in enumerate(nb.cells):
         if c.cell_type != "code":
             continue
-        err = next((o for o in c.get("outputs", []) if o.get("output_type") == "error"), None)
+        err = _error_output(c)
         if err is not None:
             raise NotebookFailed(
                 f"{path.name}: cell {i} failed: {err.get('ename', 'Error')}: {err.get('evalue', '')} "
