@@ -198,27 +198,36 @@ def computed(name: str, compute: Callable[[], Any]) -> Any:
     {'total': 3}
     """
     files = package_files()
-    key = source_key(files)
-    payload = load(name, key, "json")
+
+    def write(value):
+        try:
+            text = json.dumps(value, allow_nan=False)  # the text keeps the order of dict keys
+        except (TypeError, ValueError, RecursionError):
+            return None
+        return text if json.loads(text) == value else None
+
+    return _kept(name, source_key(files), files, "json", json.loads, compute, write)
+
+
+def _kept(name: str, key: str, files: tuple, field: str, read, compute, write):
+    """``compute()`` through the entry ``name``: ``read(payload[field])`` on a hit; else computed
+    and stored as ``write(value)`` (None: it would not read back the same; not stored)."""
+    payload = load(name, key, field)
     if payload is not None:
         try:
-            value = json.loads(payload["json"])
-        except (TypeError, ValueError, RecursionError):  # not data we wrote: compute again
+            value = read(payload[field])
+        except (ValueError, TypeError, RecursionError):  # not data we wrote: compute again
             STATS.rebuilt += 1
         else:
             STATS.hits += 1
             return value
     STATS.misses += 1
     value = compute()
-    try:
-        text = json.dumps(value, allow_nan=False)  # the text keeps the order of dict keys
-        same = json.loads(text) == value
-    except (TypeError, ValueError, RecursionError):
-        same = False
-    if same:
-        store(name, key, {"json": text}, files)
-    else:
+    data = write(value)
+    if data is None:
         STATS.unstored += 1
+    else:
+        store(name, key, {field: data}, files)
     return value
 
 
@@ -556,28 +565,18 @@ def persistent(fn=None, *, model_arg: bool = False, sources: tuple[str, ...] = (
             files = tuple(str(_PKG / s) for s in sources)
             if model_arg:
                 files += model_files(_get_model(args[0]))
-            key = source_key(files)
             name = f"{label}{args!r}{sorted(kwargs.items())!r}"
-            payload = load(name, key, "value")
-            if payload is not None:
+
+            def write(value):
                 try:
-                    value = sym_json.decode(payload["value"])
-                except (ValueError, TypeError, RecursionError):  # not data we wrote: derive again
-                    STATS.rebuilt += 1
-                else:
-                    STATS.hits += 1
-                    return value
-            STATS.misses += 1
-            value = f(*args, **kwargs)
-            try:
-                data = sym_json.encode(value)
-            except sym_json.Unstorable:
-                data = None
-            if data is not None and sym_json.roundtrips(value, data):
-                store(name, key, {"value": data}, files)
-            else:
-                STATS.unstored += 1
-            return value
+                    data = sym_json.encode(value)
+                except sym_json.Unstorable:
+                    return None
+                return data if sym_json.roundtrips(value, data) else None
+
+            return _kept(
+                name, source_key(files), files, "value", sym_json.decode, lambda: f(*args, **kwargs), write
+            )
 
         return cached
 
