@@ -256,9 +256,12 @@ def as_printed(x: float, like: str) -> str:
 
 # ----------------------------------------------------------------------------- rules
 class Rule:
-    """A comparison rule: ``holds(value)``, and ``flip(value)``, a value on the other side."""
+    """A comparison rule: ``holds(value)``, and ``flip(value)``, a value on the other side.
 
-    def holds(self, value) -> bool:  # pragma: no cover - abstract
+    Each rule defines ``_holds`` and ``_flip``.
+    """
+
+    def holds(self, value) -> bool:
         """True when ``value`` satisfies the rule.
 
         Parameters
@@ -266,9 +269,9 @@ class Rule:
         value : object
             The computed value the rule judges.
         """
-        raise NotImplementedError
+        return self._holds(value)
 
-    def flip(self, value):  # pragma: no cover - abstract
+    def flip(self, value):
         """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
 
         Parameters
@@ -276,7 +279,7 @@ class Rule:
         value : object
             The computed value the rule judges.
         """
-        raise NotImplementedError
+        return self._flip(value)
 
 
 @dataclass(frozen=True)
@@ -292,24 +295,10 @@ class Rounds(Rule):
             return [(self.printed, float(value))]
         return list(zip(self.printed, [float(v) for v in value], strict=True))
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         return all(within_printed(p, v / self.scale, self.rel_floor) for p, v in self._pairs(value))
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         if self.holds(value):
             bump = lambda p, v: v + 3 * half_unit(p, self.rel_floor) * self.scale  # noqa: E731
         else:
@@ -325,24 +314,10 @@ class Near(Rule):
     ref: float
     tol: float
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         return math.isfinite(float(value)) and abs(float(value) - self.ref) <= self.tol
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         return self.ref + 3 * self.tol + (self.tol == 0) if self.holds(value) else self.ref
 
 
@@ -353,25 +328,11 @@ class AtMost(Rule):
     limit: float
     strict: bool = False
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         v = float(value)
         return v < self.limit if self.strict else v <= self.limit
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         span = abs(self.limit) + abs(float(value)) + 1.0
         return self.limit + span if self.holds(value) else self.limit - span
 
@@ -382,24 +343,10 @@ class Above(Rule):
 
     limit: float
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         return float(value) > self.limit
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         span = abs(self.limit) + abs(float(value)) + 1.0
         return self.limit - span if self.holds(value) else self.limit + span
 
@@ -408,26 +355,12 @@ class Above(Rule):
 class Zero(Rule):
     """A symbolic or numeric difference that must vanish (SymPy decides)."""
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         from qcar_sym.derivation.zero import is_zero
 
         return is_zero(value)
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         if self.holds(value):
             return value + sp.Symbol("perturbation", positive=True) * (
                 sp.ones(*value.shape) if isinstance(value, sp.MatrixBase) else 1
@@ -439,24 +372,10 @@ class Zero(Rule):
 class NonZero(Zero):
     """A difference that must not vanish (the printed expression is a new one)."""
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
+    def _holds(self, value) -> bool:
+        return not Zero._holds(self, value)
 
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
-        return not Zero.holds(self, value)
-
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         return value * 0 if self.holds(value) else value + sp.Symbol("perturbation", positive=True)
 
 
@@ -466,24 +385,10 @@ class Same(Rule):
 
     expected: Any
 
-    def holds(self, value) -> bool:
-        """True when ``value`` satisfies the rule.
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _holds(self, value) -> bool:
         return value == self.expected
 
-    def flip(self, value):
-        """A value on the other side of the rule from ``value`` (the tests flip every verdict with it).
-
-        Parameters
-        ----------
-        value : object
-            The computed value the rule judges.
-        """
+    def _flip(self, value):
         if not self.holds(value):
             return self.expected
         if isinstance(value, bool):
