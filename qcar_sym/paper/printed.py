@@ -50,41 +50,7 @@ TAB1_LABELS = {
     "k2": ("Spring constant", "N/m"),
 }
 #: Equation numbers as printed, in order (the paper's numbering).
-EQUATION_NUMBERS = (
-    1,
-    2,
-    3,
-    4,
-    5,
-    6,
-    7,
-    8,
-    9,
-    10,
-    11,
-    12,
-    14,
-    15,
-    16,
-    17,
-    19,
-    20,
-    21,
-    22,
-    23,
-    24,
-    25,
-    26,
-    27,
-    28,
-    29,
-    30,
-    31,
-    32,
-    33,
-    34,
-    35,
-)
+EQUATION_NUMBERS = (*range(1, 13), *range(14, 18), *range(19, 36))  # as printed: 1-12, 14-17, 19-35
 #: sec. 1: what the natural frequencies are computed for; sec. 3 listing's parameters.
 INTRO_NATURAL_FREQUENCIES = (
     "comparison of the natural frequencies which have been obtained for the optimised model with the "

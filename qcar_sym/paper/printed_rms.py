@@ -35,9 +35,6 @@ __all__ = [
     "rms",
     "rms_json",
     "gradient",
-    "eq29",
-    "eq30",
-    "eq31",
     "variance_in_q",
 ]
 
@@ -159,27 +156,6 @@ def bracket(eq: int) -> sp.Expr:
             + cs * k1 / (2 * m1 * m2)
         )
     raise KeyError(f"no RMS formula eq. {eq}; the paper prints eq. 29, 30, 31 (32 = 29)")
-
-
-def _sigma(eq: int) -> sp.Expr:
-    import sympy as sp
-
-    return sp.sqrt(sp.pi * sym("R") * sym("V") * bracket(eq))
-
-
-def eq29() -> sp.Expr:
-    """Eq. 29 (and eq. 32): RMS body acceleration as printed."""
-    return _sigma(29)
-
-
-def eq30() -> sp.Expr:
-    """Eq. 30: RMS suspension working space as printed."""
-    return _sigma(30)
-
-
-def eq31() -> sp.Expr:
-    """Eq. 31: RMS relative dynamic tyre load as printed (no 1/g^2 in it)."""
-    return _sigma(31)
 
 
 _EQ = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}

@@ -404,6 +404,12 @@ class Same(Rule):
 Text = str | Callable[[dict], str]
 
 
+def _found_edits(ctx: dict) -> list:
+    """The default edits of a row: those of ``ctx["found"]`` (a :class:`~.edit_search.Found`), else none."""
+    found = ctx.get("found")
+    return found.edits() if hasattr(found, "edits") else []
+
+
 @dataclass(frozen=True)
 class Spec:
     """One row: printed value, computation, rule, and the reason for each outcome."""
@@ -426,7 +432,7 @@ class Spec:
     consequence: Callable[[dict], str] | None = None
     basis: str = "computed"
     #: ctx -> [(class, description)]: the edits of the printed text a search found (see :func:`kind_of`)
-    edits: Callable[[dict], list] | None = None
+    edits: Callable[[dict], list] = _found_edits
     #: the row judges a name, label or symbol: cosmetic by rule (see :func:`severity`)
     notation: bool = False
 
@@ -458,7 +464,7 @@ class Spec:
         reason = text(ctx) if callable(text) else text
         kind = None
         if status == PAPER_ERROR:
-            edits = list(self.edits(ctx)) if self.edits is not None else []
+            edits = list(self.edits(ctx))
             kind = kind_of(self.checks, edits)
             if kind == "typesetting":
                 if "as printed in our copy" not in reason.lower():
@@ -555,9 +561,7 @@ def _not_run() -> dict:
 
 def _plain(x):
     """JSON-able ``ours``: Python numbers and strings only."""
-    if isinstance(x, bool | str | int):
-        return x
-    if isinstance(x, float):
+    if isinstance(x, bool | str | int | float):
         return x
     try:
         return float(x)

@@ -15,7 +15,7 @@ from qcar_sym.paper import printed as paper
 from qcar_sym.paper import routes
 
 from . import AtMost, Near, Rounds, Same, Spec, half_unit, within_printed
-from .consequences import ALMOST_SAME_PCT as _ALMOST_SAME_PCT
+from .consequences import ALMOST_SAME_PCT  # our reading of "almost the same" (sec. 3, 13)
 from .edit_search import Found, search, sign_flips
 from .equations import listing_rows, matrix_search, token_edit_classes
 
@@ -25,11 +25,9 @@ ORDER = 20
 NB2 = "02-modes-and-poles.ipynb"
 NB3 = "03-stability-controllability-observability.ipynb"
 NB5 = "05-parametric-sensitivity.ipynb"
-NB10 = "10-paper-errata.ipynb"
 E = paper.EQ10_17
+_EQ10_17 = f"{NB2} sec. 5"  # where eq. 10-17 are checked
 TWO_PI = 2 * np.pi
-#: Our reading of "almost the same" (sec. 3 and 13), defined with the consequences that re-run it.
-ALMOST_SAME_PCT = _ALMOST_SAME_PCT
 
 
 def _c(z) -> str:
@@ -109,7 +107,10 @@ def eigenvector_sign_repair(cols=(2, 3)) -> dict:
     }
 
 
-def _num(id, where, quantity, printed, value, holds, fails, evidence, checks="value", ours=None):
+def _num(
+    id, where, quantity, printed, value, holds, fails="differs.", evidence=_EQ10_17, checks="value", ours=None
+):
+    """A row judging one printed number by :class:`Rounds` (the default evidence: eq. 10-17's notebook)."""
     return Spec(
         id,
         where,
@@ -250,8 +251,7 @@ def _almost_same():
 
 
 def _lyap():
-    chk = routes.paper_lyapunov_check(_ctx()["car"])
-    return chk
+    return routes.paper_lyapunov_check(_ctx()["car"])
 
 
 def _sec4_C():
@@ -318,12 +318,8 @@ def _matches_sec4_printout(A, B) -> bool:
 
 def _q_listing():
     rows = listing_rows(paper.SEC4_LISTING_Q)
-    return dict(
-        value=rows,
-        edit=matrix_search(paper.SEC4_LISTING_Q, _EYE4)["edit"],
-        tried=matrix_search(paper.SEC4_LISTING_Q, _EYE4)["tried"],
-        ours=f"entries per row {list(rows)}",
-    )
+    found = matrix_search(paper.SEC4_LISTING_Q, _EYE4)
+    return dict(value=rows, edit=found["edit"], tried=found["tried"], ours=f"entries per row {list(rows)}")
 
 
 def _closed_loop():
@@ -448,13 +444,7 @@ def specs() -> list[Spec]:
             "sec3-conv",
             "sec. 3",
             "conv route: C, e, f (C, f x 1e9)",
-            "C=["
-            + " ".join(paper.SEC3_CONV["C"])
-            + "], e=["
-            + " ".join(paper.SEC3_CONV["e"])
-            + "], f=["
-            + " ".join(paper.SEC3_CONV["f"])
-            + "]",
+            ", ".join(f"{k}=[{' '.join(paper.SEC3_CONV[k])}]" for k in "Cef"),
             _conv,
             Rounds((*paper.SEC3_CONV["C"], *paper.SEC3_CONV["e"], *paper.SEC3_CONV["f"])),
             "f = conv(a,b) - [0 0 conv(d,d)] is det Z(s).",
@@ -613,8 +603,6 @@ def specs() -> list[Spec]:
             E["eq11_re1"],
             lambda: _ctx()["p"][0].real,
             "Real part of the body-mode pole.",
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq11-re2",
@@ -623,8 +611,6 @@ def specs() -> list[Spec]:
             E["eq11_re2"],
             lambda: _ctx()["p"][2].real,
             "Real part of the wheel-hop pole.",
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _wn_from_inputs(0),
         _wn_from_inputs(1),
@@ -639,7 +625,6 @@ def specs() -> list[Spec]:
                 f"unrounded w1 gives {_ctx()['w'][0] / TWO_PI:.6f}."
             ),
             "differs from w1/(2 pi).",
-            f"{NB2} sec. 5",
             ours=lambda: _ctx()["w"][0] / TWO_PI,
         ),
         _num(
@@ -649,8 +634,6 @@ def specs() -> list[Spec]:
             E["eq14_f2"],
             lambda: _ctx()["w"][1] / TWO_PI,
             "Undamped w2 in Hz.",
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq15-wn1",
@@ -659,8 +642,6 @@ def specs() -> list[Spec]:
             E["eq15_wn1"],
             _sdof(0, "wn"),
             "One-DOF body estimate.",
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq15-wn2",
@@ -672,7 +653,6 @@ def specs() -> list[Spec]:
             lambda c: (
                 "sqrt({}/{})".format(*E["eq15_wn2_evaluated"]) + f" = {c['value']:.3f}, not {E['eq15_wn2']}."
             ),
-            f"{NB2} sec. 5",
         ),
         Spec(
             "eq15-wn2-formula",
@@ -698,8 +678,6 @@ def specs() -> list[Spec]:
             lambda c: (
                 f"Arithmetic right; a one-DOF estimate (exact {_ctx()['tab'][0]['exact']['zeta']:.4f})."
             ),
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq16-zeta2",
@@ -711,8 +689,6 @@ def specs() -> list[Spec]:
                 "Arithmetic right; a crude estimate (with k1 + k2: "
                 f"{_c_k12():.4f}; exact {_ctx()['tab'][1]['exact']['zeta']:.4f})."
             ),
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq17-f1",
@@ -721,8 +697,6 @@ def specs() -> list[Spec]:
             E["eq17_f1"],
             lambda: _ctx()["tab"][0]["sdof"]["wn"] / TWO_PI,
             "Right.",
-            "differs.",
-            f"{NB2} sec. 5",
         ),
         _num(
             "eq17-f2",
@@ -736,7 +710,6 @@ def specs() -> list[Spec]:
                 f"{_ctx()['tab'][1]['sdof']['wn'] / TWO_PI:.4f}: eq. 15's slip, counted once on eq15-wn2."
             ),
             "differs from its printed input over 2 pi.",
-            f"{NB2} sec. 5",
             ours=lambda: _ctx()["tab"][1]["sdof"]["wn"] / TWO_PI,
         ),
         Spec(
@@ -861,7 +834,6 @@ def specs() -> list[Spec]:
             ),
             f"{NB3} sec. 2",
             checks="listing",
-            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "sec4-eig-A-BK",

@@ -72,12 +72,8 @@ def search(cls: str, candidates: Iterable[tuple[str, object]], accept: Callable[
     >>> search("digit", [("a", 1), ("b", 2), ("c", 2)], lambda x: x == 2)
     Found(cls='digit', tried=3, hits=('b', 'c'))
     """
-    tried, hits = 0, []
-    for what, edited in candidates:
-        tried += 1
-        if accept(edited):
-            hits.append(what)
-    return Found(cls, tried, tuple(hits))
+    candidates = list(candidates)
+    return Found(cls, len(candidates), tuple(what for what, edited in candidates if accept(edited)))
 
 
 def search_fewest(cls: str, levels, accept: Callable[[object], bool]) -> Found:
@@ -106,12 +102,6 @@ def search_fewest(cls: str, levels, accept: Callable[[object], bool]) -> Found:
     return Found(cls, tried, ())
 
 
-def _show(x) -> str:
-    from qcar_sym.paper.reproduction import math_text
-
-    return math_text(x)
-
-
 def overdots(expr, most: int = 2):
     """Every way of putting an overdot (d/dt) on 1..``most`` terms of a printed sum.
 
@@ -128,12 +118,17 @@ def overdots(expr, most: int = 2):
     >>> [d for d, _ in overdots(zk - sp.Symbol("x3"), 1)]
     ["zk -> zk'"]
     """
+    from qcar_sym.paper.reproduction import math_text
+
     terms = sp.Add.make_args(sp.expand(expr))
     timed = [i for i, term in enumerate(terms) if term.has(t)]
     for k in range(1, most + 1):
         for combo in itertools.combinations(timed, k):
             edited = sp.Add(*(sp.diff(term, t) if i in combo else term for i, term in enumerate(terms)))
-            yield "; ".join(f"{_show(terms[i])} -> {_show(sp.diff(terms[i], t))}" for i in combo), edited
+            yield (
+                "; ".join(f"{math_text(terms[i])} -> {math_text(sp.diff(terms[i], t))}" for i in combo),
+                edited,
+            )
 
 
 def sign_flips(matrix):

@@ -126,11 +126,6 @@ def token_edit_classes(edits) -> list[tuple[str, str]]:
     return [("digit" if "'0'" in e else "separator", e) for e in edits]
 
 
-def _digit_edits(c: dict) -> list[tuple[str, str]]:
-    """The digit edits found by :func:`_digit_search` (``c["found"]``)."""
-    return c["found"].edits()
-
-
 def _digit_search(printed, derived):
     """Every one-digit deletion of every symbol name of ``printed`` that names another symbol:
     the ones whose substitution makes ``printed`` equal ``derived``."""
@@ -215,28 +210,30 @@ def _eq7():
     return dict(value=d_printed, found=found, ours="A x = B x' with x = (z, z')")
 
 
-def _eq20():
-    zk = signal("zk")
-    x = sp.Matrix([zk, signal("zp"), sp.diff(zk, t), sp.diff(signal("zp"), t)])
-    printed = x[0] - x[2]  # "dzk/dt = x1 = x3": x1 = x3
-    # the derivation: row 1 of A, x1' = x3, i.e. x1' - x3 = 0 identically
-    found = search("overdot", overdots(printed), lambda e: sp.simplify(e) == 0)
-    return dict(value=printed, found=found, ours="x1' = x3, x2' = x4")
+def _state_definition(name: str, ours: str):
+    """Eq. 20's ``x_i = x_(i+2)`` as printed in our copy, ``name - name'`` (the derivation: row i of
+    A is ``x_i' = x_(i+2)``, so ``x_i' - x_(i+2) = 0`` identically), and the overdot search."""
+
+    def f():
+        z = signal(name)
+        printed = z - sp.diff(z, t)
+        found = search("overdot", overdots(printed), lambda e: sp.simplify(e) == 0)
+        return dict(value=printed, found=found, ours=ours)
+
+    return f
+
+
+def _first_form(i: int):
+    """Eq. 21's printed x3' (``i = 0``) or x4' (``i = 1``), the derived one, and the overdot search."""
+    printed = paper.eq21_first_form()[i]
+    derived = sp.solve(_ctx()["eom"][i], sp.diff(signal(("zk", "zp")[i]), (t, 2)))[0]
+    return printed, derived, search("overdot", overdots(printed), lambda e: sp.simplify(e - derived) == 0)
 
 
 def _eq21():
-    m1, m2, cs, k1, k2 = _p()
-    zk = signal("zk")
-    x3p, _ = paper.eq21_first_form()
-    eom = _ctx()["eom"][0]  # m1 zk'' + ... - fa = 0
-    derived = sp.solve(eom, sp.diff(zk, (t, 2)))[0]
-    found = search("overdot", overdots(x3p), lambda e: sp.simplify(e - derived) == 0)
-    return dict(
-        value=x3p - derived,
-        found=found,
-        dims=_dims(sp.diff(x3p, zk)),
-        ours=f"d(x3')/d(zk) printed mixes {_dims(sp.diff(x3p, zk))}",
-    )
+    x3p, derived, found = _first_form(0)
+    dims = _dims(sp.diff(x3p, signal("zk")))
+    return dict(value=x3p - derived, found=found, dims=dims, ours=f"d(x3')/d(zk) printed mixes {dims}")
 
 
 def _eq22():
@@ -285,9 +282,7 @@ def _eq25_label():
 
 
 def _num_at_tab1():
-    car = _ctx()["car"]
-    num_n, den_n = linear_model(car).transfer_function("zk/zr")
-    return num_n, den_n
+    return linear_model(_ctx()["car"]).transfer_function("zk/zr")
 
 
 def _sec6_num():
@@ -520,7 +515,6 @@ def specs() -> list[Spec]:
             ),
             f"{NB} sec. 4",
             checks="formula",
-            edits=_digit_edits,
         ),
         Spec(
             "eq6",
@@ -549,14 +543,13 @@ def specs() -> list[Spec]:
             ),
             f"{NB2} sec. 4",
             checks="formula",
-            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq20",
             "eq. 20",
             "state definition",
             "dzk/dt = x1 = x3",
-            _eq20,
+            _state_definition("zk", "x1' = x3, x2' = x4"),
             Zero(),
             "x1 = x3 holds.",
             lambda c: (
@@ -565,7 +558,6 @@ def specs() -> list[Spec]:
             ),
             f"{NB} sec. 5",
             checks="formula",
-            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq21",
@@ -581,7 +573,6 @@ def specs() -> list[Spec]:
             ),
             f"{NB} sec. 5",
             checks="formula",
-            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq22",
@@ -652,7 +643,6 @@ def specs() -> list[Spec]:
             ),
             f"{NB} sec. 7",
             checks="formula",
-            edits=lambda c: c["found"].edits(),
         ),
         Spec(
             "eq25",
@@ -755,11 +745,7 @@ def specs() -> list[Spec]:
             "sec6-ssdata",
             "sec. 6",
             "ssdata(G): A row 1 and C",
-            "A(1,:) = ["
-            + " ".join(paper.SEC6_SSDATA["A0"])
-            + "], C = ["
-            + " ".join(paper.SEC6_SSDATA["C"])
-            + "]",
+            f"A(1,:) = [{' '.join(paper.SEC6_SSDATA['A0'])}], C = [{' '.join(paper.SEC6_SSDATA['C'])}]",
             _ssdata,
             Rounds((*paper.SEC6_SSDATA["A0"], *paper.SEC6_SSDATA["C"])),
             "Checks consistency with the listing, not the model: MATLAB's balanced companion realisation of the "

@@ -20,7 +20,6 @@ from . import GIVEN, NOT_REPRODUCIBLE, AtMost, Same, Spec
 
 ORDER = 60
 NB08 = "notebooks/08-fuzzy-controller.ipynb"
-NB09 = "notebooks/09-active-suspension-simulation.ipynb"
 NB10 = "notebooks/10-paper-errata.ipynb"
 
 #: MATLAB's FIS-editor default for a new variable: three triangles on [0, 1] (trimf parameters).
@@ -115,18 +114,6 @@ def bump_study(width: float, duration: float = max(WINDOWS), options: tuple = ()
     return out
 
 
-def fig19_numbers(width: float | None = None) -> dict:
-    """Per window: RMS and peak body-acceleration change [%] of the FLC vs passive on the bump.
-
-    Parameters
-    ----------
-    width : float
-        Input triangle half-base in peak spacings.
-    """
-    w = widths()["ours"] if width is None else width
-    return bump_study(w)
-
-
 def _rules():
     from qcar_sym.control.flc import MISSING, PAPER_RULES
 
@@ -169,13 +156,15 @@ def _case_text(study: dict) -> str:
     parts = [
         f"{T:g} s: RMS {ws[T]['rms_change']:+.1f} %, peak {ws[T]['peak_change']:+.1f} %" for T in WINDOWS
     ]
-    lc = study["cycle"]
-    cyc = (
+    return f"half-base {study['width']:g} ({'; '.join(parts)}; {_cycle_text(study['cycle'])})"
+
+
+def _cycle_text(lc) -> str:
+    return (
         f"limit cycle, RMS {lc.tail_rms:.0f} N over the last {lc.window_s:g} s"
         if lc.sustained
         else "no limit cycle"
     )
-    return f"half-base {study['width']:g} ({'; '.join(parts)}; {cyc})"
 
 
 def _fig19():
@@ -262,17 +251,14 @@ def _road_holding_reason(c, verdict: str) -> str:
     RMS changes per window and their limit-cycle verdicts (:func:`qcar_sym.simulation.limit_cycle`)."""
     parts = []
     for name, st in c["studies"].items():
-        ws, lc = st["windows"], st["cycle"]
-        cyc = (
-            f"limit cycle, RMS {lc.tail_rms:.0f} N over the last {lc.window_s:g} s"
-            if lc.sustained
-            else "no limit cycle"
-        )
+        ws = st["windows"]
         per = ", ".join(
             f"{T:g} s: body acc {ws[T]['rms_change']:+.1f} %, tyre force {ws[T]['tyre_rms_change']:+.1f} %"
             for T in WINDOWS
         )
-        parts.append(f"{name} (input half-base {st['width']:g}, 9 output sets): {per}; {cyc}")
+        parts.append(
+            f"{name} (input half-base {st['width']:g}, 9 output sets): {per}; {_cycle_text(st['cycle'])}"
+        )
     worse = [
         n for n, st in c["studies"].items() if max(w["tyre_rms_change"] for w in st["windows"].values()) > 0
     ]
@@ -437,7 +423,6 @@ __all__ = [
     "VARIANTS",
     "WINDOWS",
     "bump_study",
-    "fig19_numbers",
     "matlab_default_width",
     "specs",
     "variant_study",

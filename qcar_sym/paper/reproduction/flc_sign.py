@@ -11,7 +11,7 @@ import numpy as np
 from qcar_sym.paper import printed as paper
 
 from . import NOT_REPRODUCIBLE, AtMost, Spec
-from .flc import FS, NB08, NB10, bump_study, widths
+from .flc import NB08, NB10, bump_study, widths
 
 ORDER = 61
 #: Half-width of the central difference of the FLC force about rest [m/s^2 or m/s].
@@ -59,14 +59,10 @@ def wheel_hop_zeta(gains: dict | None = None) -> float:
 
 @cache
 def _sign() -> dict:
-    from qcar_sym.simulation.limit_cycle import limit_cycle
-
     out = {}
     for name, w in widths().items():
         g = flc_gains(w)
-        run = bump_study(w)
-        lc = limit_cycle(run["force"], FS)
-        out[name] = dict(gains=g, zeta=wheel_hop_zeta(g), cycle=lc)
+        out[name] = dict(gains=g, zeta=wheel_hop_zeta(g), cycle=bump_study(w)["cycle"])
     ours = out["ours"]
     return dict(
         value=ours["gains"]["defl"],

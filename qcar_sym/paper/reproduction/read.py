@@ -16,12 +16,13 @@ import sympy as sp
 
 from qcar_sym import derivation as D
 from qcar_sym.derivation import rms as DR
-from qcar_sym.models.symbols import signal, sym, t
+from qcar_sym.models.symbols import sym
 from qcar_sym.paper import printed as paper
 from qcar_sym.paper import printed_rms as paper_rms
 
 from . import AtMost, Same, Spec, Zero, half_unit, math_text
-from .edit_search import Found, overdots, search, search_fewest
+from .edit_search import search_fewest
+from .equations import _first_form, _state_definition
 
 ORDER = 70
 NB01 = "01-equations-of-motion.ipynb"
@@ -154,18 +155,8 @@ def _states_row(i: int) -> dict:
     return dict(value=sp.simplify(paper.eq21_states() - derived), ours=math_text(derived))
 
 
-def _eq20_zp() -> dict:
-    zp = signal("zp")
-    printed = zp - sp.diff(zp, t)  # x2 = x4 with x2 = zp, x4 = zp'
-    found = search("overdot", overdots(printed), lambda e: sp.simplify(e) == 0)
-    return dict(value=printed, found=found, ours="x2' = x4")
-
-
 def _eq21_x4() -> dict:
-    _, x4p = paper.eq21_first_form()
-    eom = D.equations_of_motion()[1]
-    derived = sp.solve(eom, sp.diff(signal("zp"), (t, 2)))[0]
-    found = search("overdot", overdots(x4p), lambda e: sp.simplify(e - derived) == 0)
+    x4p, derived, found = _first_form(1)
     return dict(value=sp.simplify(x4p - derived), found=found, ours=f"x4' = {math_text(sp.expand(derived))}")
 
 
@@ -224,10 +215,6 @@ def _original() -> dict:
     return dict(value=used == paper.TAB1, ours=", ".join(f"{k}={v:g}" for k, v in used.items()))
 
 
-def _edits(c):
-    return c["found"].edits() if isinstance(c.get("found"), Found) else []
-
-
 def _equation_specs() -> list[Spec]:
     return [
         Spec(
@@ -235,7 +222,7 @@ def _equation_specs() -> list[Spec]:
             "eq. 20",
             "state definition, second line",
             paper.EQ20_ZP,
-            _eq20_zp,
+            _state_definition("zp", "x2' = x4"),
             Zero(),
             "x2 = x4 holds.",
             lambda c: (
@@ -244,7 +231,6 @@ def _equation_specs() -> list[Spec]:
             ),
             f"{NB01} sec. 5",
             checks="formula",
-            edits=_edits,
         ),
         Spec(
             "eq21-x3-states",
@@ -273,7 +259,6 @@ def _equation_specs() -> list[Spec]:
             ),
             f"{NB01} sec. 5",
             checks="formula",
-            edits=_edits,
         ),
     ]
 
@@ -291,7 +276,6 @@ def _listing_specs() -> list[Spec]:
             _listing_reason(paper.SEC3_LISTING_K, "K"),
             f"{NB02} sec. 1",
             checks="listing",
-            edits=_edits,
         ),
         Spec(
             "sec3-C-listing",
@@ -304,7 +288,6 @@ def _listing_specs() -> list[Spec]:
             _listing_reason(paper.SEC3_LISTING_C3, "C"),
             f"{NB02} sec. 4",
             checks="listing",
-            edits=_edits,
         ),
         Spec(
             "sec6-ssdata-realises",

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from qcar_sym.io import write_text_atomic
 
-from . import FIELDS, SEVERITIES, STATUSES, all_rows
+from . import _PRIMES, FIELDS, SEVERITIES, STATUSES, all_rows
 
 __all__ = [
     "ERRATA_STATUSES",
@@ -98,8 +98,7 @@ def summary_line(rows) -> str:
 
 
 _MATH = (
-    (re.compile(r"Derivative\((\w+)\(t\), \(t, 2\)\)"), r"\1''"),
-    (re.compile(r"Derivative\((\w+)\(t\), t\)"), r"\1'"),
+    *_PRIMES[:2],  # Derivative(zk(t), t) -> zk'
     (re.compile(r"\b(\w+)\(t\)"), r"\1"),
     (re.compile(r"\*\*"), "^"),
     (re.compile(r"(?<=\w)\*(?=[\w(])"), " "),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from functools import cache
 
@@ -135,14 +136,10 @@ def _limit_b():
     return dict(value=used, travel_max=_exact_travel_max(c["q"]), ours=used)
 
 
-def _digit_bound_edit(c: dict, hi, tab3) -> list[tuple[str, str]]:
+def _digit_bound_search(c: dict, hi, tab3):
     """The digit edits of a printed upper bound found by search: every one-digit deletion of ``hi``
     that keeps the bound above the lower one, brings the range ratio within :data:`BOUND_RATIO_LIMIT`
     and makes Tab. 3's SQP and GA values round to it (they sit on the bound)."""
-    return _digit_bound_search(c, hi, tab3).edits()
-
-
-def _digit_bound_search(c: dict, hi, tab3):
     from .edit_search import digit_deletions, search
 
     lo = float(paper_rms.EQ33_BOUNDS["k1"][0])
@@ -175,15 +172,12 @@ def _given_bounds(n):
     def f():
         from qcar_sym.paper import optimise as O
 
-        lo, hi = paper_rms.EQ33_BOUNDS[n]
         return dict(value=tuple(O.BOUNDS[n]), ours=f"{O.BOUNDS[n][0]:g} .. {O.BOUNDS[n][1]:g}")
 
     return f
 
 
 def _x0():
-    import numpy as np
-
     c = _ctx()
     from qcar_sym.paper import optimise as O
 
@@ -332,13 +326,7 @@ def _counts(which):
 
 def _sec13_count(which):
     key = {"sqp": "sqp_iterations", "ga": "ga_generations"}[which]
-
-    def f():
-        c = _ctx()
-        ours = c["sqp_exact"].nit if which == "sqp" else c["ga_gens"]
-        return dict(value=paper_rms.SEC13_CLAIMS[key], ours=ours)
-
-    return f
+    return lambda: dict(value=paper_rms.SEC13_CLAIMS[key], ours=_counts(which)()["ours"])
 
 
 def _peak(i):
@@ -715,7 +703,7 @@ def specs() -> list[Spec]:
                     ),
                     f"{NB07} section 1",
                     checks="formula",
-                    edits=lambda c, hi=hi: _digit_bound_edit(c, hi, tab3),
+                    edits=lambda c, hi=hi: _digit_bound_search(c, hi, tab3).edits(),
                 )
             )
         else:
@@ -965,17 +953,12 @@ def _formula_reason(name: str, eq: int):
         from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
         terms = compare(name)
-        pap = [
+        only = lambda side: ", ".join(  # noqa: E731 (the terms of one side the other lacks)
             f"{math_text(t['term'])} [{t['dimension']}]"
             for t in terms
-            if t["side"] == "paper" and not t["in_other"]
-        ]
-        ex = [
-            f"{math_text(t['term'])} [{t['dimension']}]"
-            for t in terms
-            if t["side"] == "exact" and not t["in_other"]
-        ]
-        text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
+            if t["side"] == side and not t["in_other"]
+        )
+        text = f"Printed {only('paper')} where the exact bracket has {only('exact')}"
         if EQUATION[name] != eq:
             raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
         ratio = printed_over_exact(name)
@@ -1018,9 +1001,6 @@ def _bound_text(name: str, value: float) -> str:
 
 def _printed_tyre_min() -> float:
     """Minimum of eq. 31 as printed (sigma_Fd/G) over the eq. 33 box (SLSQP from the vertices)."""
-    import itertools
-
-    import numpy as np
     from scipy.optimize import minimize
 
     from qcar_sym.paper import optimise as O
@@ -1037,10 +1017,6 @@ def _printed_tyre_min() -> float:
 
 def _exact_travel_max(q: float) -> float:
     """Largest exact RMS working space over the eq. 33 box (at its vertices: monotone in each variable)."""
-    import itertools
-
-    import numpy as np
-
     from qcar_sym.paper import optimise as O
 
     p = O.Problem(q=q)
@@ -1050,8 +1026,6 @@ def _exact_travel_max(q: float) -> float:
 
 
 def _peaks(car) -> tuple[float, float]:
-    import numpy as np
-
     from qcar_sym.analysis.lti import linear_model
 
     w = np.linspace(0.5, 150, 30000)
