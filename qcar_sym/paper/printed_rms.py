@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 __all__ = [
     "EQ33_BOUNDS",
     "EQ33_LIMITS",
+    "EQUATION",
     "JSON_KEYS",
     "PAPER_R",
     "PAPER_SPEED",
@@ -127,10 +128,6 @@ def paper_intensity() -> float:
     return intensity(PAPER_SPEED, road_coefficient=PAPER_R)
 
 
-def _p():
-    return parameter_symbols()
-
-
 @cache
 def bracket(eq: int) -> sp.Expr:
     """The bracket ``[...]`` of eq. 29 (= 32), 30 or 31 as printed (multiplies pi R V).
@@ -140,7 +137,7 @@ def bracket(eq: int) -> sp.Expr:
     eq : int
         Equation number: 29, 30 or 31.
     """
-    m1, m2, cs, k1, k2 = _p()
+    m1, m2, cs, k1, k2 = parameter_symbols()
     import sympy as sp
 
     half = sp.Rational(1, 2)
@@ -158,7 +155,8 @@ def bracket(eq: int) -> sp.Expr:
     raise KeyError(f"no RMS formula eq. {eq}; the paper prints eq. 29, 30, 31 (32 = 29)")
 
 
-_EQ = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
+#: Paper equation of each RMS output.
+EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
 
 
 @cache
@@ -172,9 +170,9 @@ def variance_in_q(name: str) -> sp.Expr:
     """
     from qcar_sym.derivation.rms import q
 
-    if name not in _EQ:
-        raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(_EQ)}")
-    return q * bracket(_EQ[name])
+    if name not in EQUATION:
+        raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(EQUATION)}")
+    return q * bracket(EQUATION[name])
 
 
 @persistent

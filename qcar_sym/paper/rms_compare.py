@@ -18,6 +18,7 @@ from qcar_sym.derivation.zero import is_zero
 from qcar_sym.diskcache import persistent
 from qcar_sym.formula.dimensions import dimension, format_dimension
 from qcar_sym.paper import printed_rms as paper_rms
+from qcar_sym.paper.printed_rms import EQUATION
 
 __all__ = [
     "EQUATION",
@@ -31,9 +32,6 @@ __all__ = [
 
 #: Files of this comparison (they join the disk-cache key of its results).
 _SOURCES = ("paper/rms_compare.py", "formula/dimensions.py")
-
-#: Paper equation of each RMS output.
-EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
 
 
 def exact_bracket(name: str) -> sp.Expr:

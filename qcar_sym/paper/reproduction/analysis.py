@@ -485,11 +485,8 @@ def specs() -> list[Spec]:
             "sec3-residue",
             "sec. 3",
             "residue(num, den): r and k",
-            "r = "
-            + ", ".join(_c(z) for z in paper.SEC3_RESIDUE["r"])
-            + "; k = ["
-            + " ".join(f"{k:.4f}" for k in paper.SEC3_RESIDUE["k"])
-            + "]",
+            f"r = {', '.join(_c(z) for z in paper.SEC3_RESIDUE['r'])}; "
+            f"k = [{' '.join(f'{k:.4f}' for k in paper.SEC3_RESIDUE['k'])}]",
             _residue,
             AtMost(5e-5 + 1e-9),
             "The printed residues are those of zk/fa.",

@@ -136,7 +136,7 @@ def _limit_b():
     return dict(value=used, travel_max=_exact_travel_max(c["q"]), ours=used)
 
 
-def _digit_bound_search(c: dict, hi, tab3):
+def _digit_bound_search(hi):
     """The digit edits of a printed upper bound found by search: every one-digit deletion of ``hi``
     that keeps the bound above the lower one, brings the range ratio within :data:`BOUND_RATIO_LIMIT`
     and makes Tab. 3's SQP and GA values round to it (they sit on the bound)."""
@@ -146,7 +146,7 @@ def _digit_bound_search(c: dict, hi, tab3):
 
     def accept(new: str) -> bool:
         v = float(new)
-        on_bound = all(abs(float(tab3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
+        on_bound = all(abs(float(paper_rms.TAB3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
         return lo < v and v / lo <= BOUND_RATIO_LIMIT and on_bound
 
     return search("digit", digit_deletions(str(hi)), accept)
@@ -234,7 +234,7 @@ def _ga(n, printed: str):
 def _k1_ends(c: dict, p: float) -> str:
     """k1 against the box with eq. 33's upper bound as the digit search of row eq33_k1 reads it."""
     lo, hi = paper_rms.EQ33_BOUNDS["k1"]
-    found = _digit_bound_search({}, hi, paper_rms.TAB3)
+    found = _digit_bound_search(hi)
     if len(found.hits) != 1:
         return ""
     new = float(found.hits[0].split(" -> ")[1])
@@ -613,7 +613,7 @@ def specs() -> list[Spec]:
             on_fail=NOT_REPRODUCIBLE,
         ),
     ]
-    for name, eq in (("body_acc", 29), ("suspension_travel", 30), ("tyre_load_ratio", 31)):
+    for name, eq in paper_rms.EQUATION.items():
         out.append(
             Spec(
                 f"eq{eq}",
@@ -698,12 +698,12 @@ def specs() -> list[Spec]:
                         f"As printed in our copy the upper bound {hi} is {c['value']:.1f} x the lower one "
                         f"(the others at most {c['others']:.2f} x); Tab. 3's SQP k1 = {tab3['sqp']['k1']} and GA k1 = "
                         f"{float(tab3['ga']['k1']):.1f} sit on a bound; deleting one digit of {hi}, "
-                        f"{_digit_bound_search(c, hi, tab3).text()} (above the lower bound, a range ratio at most "
+                        f"{_digit_bound_search(hi).text()} (above the lower bound, a range ratio at most "
                         f"{BOUND_RATIO_LIMIT:g} and Tab. 3's k1 on it): a digit too many."
                     ),
                     f"{NB07} section 1",
                     checks="formula",
-                    edits=lambda c, hi=hi: _digit_bound_search(c, hi, tab3).edits(),
+                    edits=lambda c, hi=hi: _digit_bound_search(hi).edits(),
                 )
             )
         else:
