@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 __all__ = [
     "EQ33_BOUNDS",
     "EQ33_LIMITS",
+    "EQUATION",
     "JSON_KEYS",
     "PAPER_R",
     "PAPER_SPEED",
@@ -35,9 +36,6 @@ __all__ = [
     "rms",
     "rms_json",
     "gradient",
-    "eq29",
-    "eq30",
-    "eq31",
     "variance_in_q",
 ]
 
@@ -130,10 +128,6 @@ def paper_intensity() -> float:
     return intensity(PAPER_SPEED, road_coefficient=PAPER_R)
 
 
-def _p():
-    return parameter_symbols()
-
-
 @cache
 def bracket(eq: int) -> sp.Expr:
     """The bracket ``[...]`` of eq. 29 (= 32), 30 or 31 as printed (multiplies pi R V).
@@ -143,7 +137,7 @@ def bracket(eq: int) -> sp.Expr:
     eq : int
         Equation number: 29, 30 or 31.
     """
-    m1, m2, cs, k1, k2 = _p()
+    m1, m2, cs, k1, k2 = parameter_symbols()
     import sympy as sp
 
     half = sp.Rational(1, 2)
@@ -161,28 +155,9 @@ def bracket(eq: int) -> sp.Expr:
     raise KeyError(f"no RMS formula eq. {eq}; the paper prints eq. 29, 30, 31 (32 = 29)")
 
 
-def _sigma(eq: int) -> sp.Expr:
-    import sympy as sp
-
-    return sp.sqrt(sp.pi * sym("R") * sym("V") * bracket(eq))
-
-
-def eq29() -> sp.Expr:
-    """Eq. 29 (and eq. 32): RMS body acceleration as printed."""
-    return _sigma(29)
-
-
-def eq30() -> sp.Expr:
-    """Eq. 30: RMS suspension working space as printed."""
-    return _sigma(30)
-
-
-def eq31() -> sp.Expr:
-    """Eq. 31: RMS relative dynamic tyre load as printed (no 1/g^2 in it)."""
-    return _sigma(31)
-
-
-_EQ = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
+#: Paper equation of each RMS output.
+EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
+_EQ = EQUATION  # the name notebook 06 reads
 
 
 @cache
@@ -196,9 +171,9 @@ def variance_in_q(name: str) -> sp.Expr:
     """
     from qcar_sym.derivation.rms import q
 
-    if name not in _EQ:
-        raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(_EQ)}")
-    return q * bracket(_EQ[name])
+    if name not in EQUATION:
+        raise KeyError(f"unknown RMS output {name!r}; choose one of {', '.join(EQUATION)}")
+    return q * bracket(EQUATION[name])
 
 
 @persistent

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from functools import cache
 
@@ -135,21 +136,17 @@ def _limit_b():
     return dict(value=used, travel_max=_exact_travel_max(c["q"]), ours=used)
 
 
-def _digit_bound_edit(c: dict, hi, tab3) -> list[tuple[str, str]]:
+def _digit_bound_search(hi):
     """The digit edits of a printed upper bound found by search: every one-digit deletion of ``hi``
     that keeps the bound above the lower one, brings the range ratio within :data:`BOUND_RATIO_LIMIT`
     and makes Tab. 3's SQP and GA values round to it (they sit on the bound)."""
-    return _digit_bound_search(c, hi, tab3).edits()
-
-
-def _digit_bound_search(c: dict, hi, tab3):
     from .edit_search import digit_deletions, search
 
     lo = float(paper_rms.EQ33_BOUNDS["k1"][0])
 
     def accept(new: str) -> bool:
         v = float(new)
-        on_bound = all(abs(float(tab3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
+        on_bound = all(abs(float(paper_rms.TAB3[m]["k1"]) - v) <= 0.5 for m in ("sqp", "ga"))
         return lo < v and v / lo <= BOUND_RATIO_LIMIT and on_bound
 
     return search("digit", digit_deletions(str(hi)), accept)
@@ -175,15 +172,12 @@ def _given_bounds(n):
     def f():
         from qcar_sym.paper import optimise as O
 
-        lo, hi = paper_rms.EQ33_BOUNDS[n]
         return dict(value=tuple(O.BOUNDS[n]), ours=f"{O.BOUNDS[n][0]:g} .. {O.BOUNDS[n][1]:g}")
 
     return f
 
 
 def _x0():
-    import numpy as np
-
     c = _ctx()
     from qcar_sym.paper import optimise as O
 
@@ -240,7 +234,7 @@ def _ga(n, printed: str):
 def _k1_ends(c: dict, p: float) -> str:
     """k1 against the box with eq. 33's upper bound as the digit search of row eq33_k1 reads it."""
     lo, hi = paper_rms.EQ33_BOUNDS["k1"]
-    found = _digit_bound_search({}, hi, paper_rms.TAB3)
+    found = _digit_bound_search(hi)
     if len(found.hits) != 1:
         return ""
     new = float(found.hits[0].split(" -> ")[1])
@@ -332,13 +326,7 @@ def _counts(which):
 
 def _sec13_count(which):
     key = {"sqp": "sqp_iterations", "ga": "ga_generations"}[which]
-
-    def f():
-        c = _ctx()
-        ours = c["sqp_exact"].nit if which == "sqp" else c["ga_gens"]
-        return dict(value=paper_rms.SEC13_CLAIMS[key], ours=ours)
-
-    return f
+    return lambda: dict(value=paper_rms.SEC13_CLAIMS[key], ours=_counts(which)()["ours"])
 
 
 def _peak(i):
@@ -625,7 +613,7 @@ def specs() -> list[Spec]:
             on_fail=NOT_REPRODUCIBLE,
         ),
     ]
-    for name, eq in (("body_acc", 29), ("suspension_travel", 30), ("tyre_load_ratio", 31)):
+    for name, eq in paper_rms.EQUATION.items():
         out.append(
             Spec(
                 f"eq{eq}",
@@ -710,12 +698,12 @@ def specs() -> list[Spec]:
                         f"As printed in our copy the upper bound {hi} is {c['value']:.1f} x the lower one "
                         f"(the others at most {c['others']:.2f} x); Tab. 3's SQP k1 = {tab3['sqp']['k1']} and GA k1 = "
                         f"{float(tab3['ga']['k1']):.1f} sit on a bound; deleting one digit of {hi}, "
-                        f"{_digit_bound_search(c, hi, tab3).text()} (above the lower bound, a range ratio at most "
+                        f"{_digit_bound_search(hi).text()} (above the lower bound, a range ratio at most "
                         f"{BOUND_RATIO_LIMIT:g} and Tab. 3's k1 on it): a digit too many."
                     ),
                     f"{NB07} section 1",
                     checks="formula",
-                    edits=lambda c, hi=hi: _digit_bound_edit(c, hi, tab3),
+                    edits=lambda c, hi=hi: _digit_bound_search(hi).edits(),
                 )
             )
         else:
@@ -965,17 +953,12 @@ def _formula_reason(name: str, eq: int):
         from ..rms_compare import EQUATION, compare, exact_bracket, printed_over_exact
 
         terms = compare(name)
-        pap = [
+        only = lambda side: ", ".join(  # noqa: E731 (the terms of one side the other lacks)
             f"{math_text(t['term'])} [{t['dimension']}]"
             for t in terms
-            if t["side"] == "paper" and not t["in_other"]
-        ]
-        ex = [
-            f"{math_text(t['term'])} [{t['dimension']}]"
-            for t in terms
-            if t["side"] == "exact" and not t["in_other"]
-        ]
-        text = f"Printed {', '.join(pap)} where the exact bracket has {', '.join(ex)}"
+            if t["side"] == side and not t["in_other"]
+        )
+        text = f"Printed {only('paper')} where the exact bracket has {only('exact')}"
         if EQUATION[name] != eq:
             raise AssertionError(f"eq. {eq} is not the printed formula of {name}")
         ratio = printed_over_exact(name)
@@ -1018,9 +1001,6 @@ def _bound_text(name: str, value: float) -> str:
 
 def _printed_tyre_min() -> float:
     """Minimum of eq. 31 as printed (sigma_Fd/G) over the eq. 33 box (SLSQP from the vertices)."""
-    import itertools
-
-    import numpy as np
     from scipy.optimize import minimize
 
     from qcar_sym.paper import optimise as O
@@ -1037,10 +1017,6 @@ def _printed_tyre_min() -> float:
 
 def _exact_travel_max(q: float) -> float:
     """Largest exact RMS working space over the eq. 33 box (at its vertices: monotone in each variable)."""
-    import itertools
-
-    import numpy as np
-
     from qcar_sym.paper import optimise as O
 
     p = O.Problem(q=q)
@@ -1050,8 +1026,6 @@ def _exact_travel_max(q: float) -> float:
 
 
 def _peaks(car) -> tuple[float, float]:
-    import numpy as np
-
     from qcar_sym.analysis.lti import linear_model
 
     w = np.linspace(0.5, 150, 30000)
