@@ -445,7 +445,7 @@ def test_issue21_X1_lambdify_output_passes_the_source_check():
     exprs = [sp.sqrt(x * y) + x**3 / y, sp.exp(-x) * y, sp.Rational(3, 2) * x ** sp.Rational(3, 2), sp.pi * t]
     src = K._generate(K.Spec(exprs, (4,), (x, y, t)))["source"]
     K.check_source(src)
-    cplx = K._generate(K.Spec([sp.I * x + y**-2], (1,), (x, y), dtype=complex))["source"]
+    cplx = K._generate(K.Spec([sp.I * x + y**-2], (1,), (x, y)))["source"]
     K.check_source(cplx)
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from qcar_sym.errors import UnknownName
 
-from .lti import LinearModel, linear_model
+from .lti import _linear
 
 __all__ = ["ctrb", "obsv", "physical", "rank"]
 
@@ -88,7 +88,7 @@ def physical(design, input_name: str = "fa", output_name: str = "zk") -> dict:
     >>> res["rank_Qc"], res["rank_Qo"], float(res["Qc"][0, 1])
     (4, 4, 0.005)
     """
-    lm = design if isinstance(design, LinearModel) else linear_model(design)
+    lm = _linear(design)
     A, Bu, *_ = lm.state_space
     names = lm.model.actuator_names
     if input_name not in names:

@@ -11,16 +11,12 @@ import numpy as np
 
 from qcar_sym.errors import InputError
 
-from .lti import LinearModel, linear_model
+from .lti import _linear
 
 __all__ = ["ROAD_RESPONSES", "frequency_response", "resonance_peaks"]
 
 #: The quarter car's outputs of Fig. 4 and beyond, per unit road displacement.
 ROAD_RESPONSES = ("zk/zr", "zp/zr", "body_acc/zr", "suspension_travel/zr", "tyre_force/zr")
-
-
-def _linear(design) -> LinearModel:
-    return design if isinstance(design, LinearModel) else linear_model(design)
 
 
 def frequency_response(design, key: str, w) -> tuple[np.ndarray, np.ndarray]:

@@ -454,3 +454,8 @@ def linear_model(vehicle, g: float = GRAVITY) -> LinearModel:
     if isinstance(vehicle, QuarterCar):
         vehicle = Vehicle.from_mapping("quarter", vehicle.as_dict())
     return LinearModel(vehicle, g)
+
+
+def _linear(design) -> LinearModel:
+    """``design`` itself if it is a :class:`LinearModel`, else its :func:`linear_model`."""
+    return design if isinstance(design, LinearModel) else linear_model(design)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .lti import LinearModel, linear_model
+from .lti import _linear
 from .poles import hurwitz_matrix, sort_poles
 
 __all__ = [
@@ -22,10 +22,6 @@ __all__ = [
     "routh_hurwitz",
     "verdict",
 ]
-
-
-def _linear(design) -> LinearModel:
-    return design if isinstance(design, LinearModel) else linear_model(design)
 
 
 def _is_positive_definite(P: np.ndarray) -> bool:

@@ -50,7 +50,6 @@ class Spec:
     exprs: Sequence
     shape: tuple[int, ...]
     args: Sequence | None = None  # default: the parameter symbols in table order
-    dtype: type = float
     cheapest: bool = False
     meta: dict = field(default_factory=dict)
 
@@ -134,7 +133,6 @@ def _generate(spec: Spec) -> dict:
         "source": inspect.getsource(f),
         "args": [str(a) for a in args],
         "shape": list(spec.shape),
-        "dtype": np.dtype(spec.dtype).kind,
         "meta": spec.meta,
     }
 
@@ -273,7 +271,6 @@ def _kernel(payload: dict) -> Callable:
     f = ns["_lambdifygenerated"]
     args = tuple(payload["args"])
     shape = tuple(payload["shape"])
-    dtype = complex if payload["dtype"] == "c" else float
     n = int(np.prod(shape))
 
     def kernel(*values):
@@ -281,15 +278,15 @@ def _kernel(payload: dict) -> Callable:
             raise TypeError(f"kernel takes {len(args)} arguments ({', '.join(args)})")
         # Scalars stay scalars (NumPy broadcasts inside the generated code), so a
         # scalar argument costs no array operations; results are broadcast on writing.
-        arrays = [np.asarray(v, dtype=dtype) for v in values]
+        arrays = [np.asarray(v, dtype=float) for v in values]
         batch = np.broadcast_shapes(*(a.shape for a in arrays))
         values = f(*arrays)
         if n == 1:  # one result: returned as computed (no copy) when it has the batch shape
-            v = np.asarray(values[0], dtype=dtype)
+            v = np.asarray(values[0], dtype=float)
             if v.shape != batch or any(np.may_share_memory(v, a) for a in arrays):
                 v = np.broadcast_to(v, batch).copy()  # never hand back (a view of) an input
             return v.reshape(batch + shape)
-        out = np.empty((n, *batch), dtype=dtype)
+        out = np.empty((n, *batch))
         for i, v in enumerate(values):
             out[i] = v
         return np.moveaxis(out, 0, -1).reshape(batch + shape)
@@ -336,9 +333,7 @@ def compiled(name: str, build: Callable[[], Spec], files: tuple[str, ...] = ()) 
     return _kernel(payload), payload["meta"]
 
 
-def lambdify_array(
-    exprs: Sequence, shape: tuple[int, ...], args=None, dtype=float, cheapest: bool = False
-) -> Callable:
+def lambdify_array(exprs: Sequence, shape: tuple[int, ...], args=None, cheapest: bool = False) -> Callable:
     """Compile expressions into one broadcasting NumPy function (not cached on disk).
 
     Parameters
@@ -349,8 +344,6 @@ def lambdify_array(
         Shape of the result per design; ``prod(shape) == len(exprs)``.
     args
         Argument symbols; default the parameter symbols in table order.
-    dtype
-        Dtype of inputs and result (``complex`` for kernels evaluated at poles).
     cheapest
         Rewrite each expression in its cheapest form first (:func:`_cheapest`).
 
@@ -361,7 +354,7 @@ def lambdify_array(
     >>> lambdify_array([x + y, x * y], (2,), args=(x, y))(2.0, [1.0, 3.0]).tolist()
     [[3.0, 2.0], [5.0, 6.0]]
     """
-    return _kernel(_generate(Spec(exprs, tuple(shape), args, dtype, cheapest)))
+    return _kernel(_generate(Spec(exprs, tuple(shape), args, cheapest)))
 
 
 def polynomial_pairs_kernel(

@@ -47,9 +47,6 @@ def range_text(name: str) -> str:
     return _row(name).range_text()
 
 
-_range_text = range_text
-
-
 _EXPECTED = "{" + ", ".join(f'"{n}": ..' for n in PARAMETERS) + "}"
 
 
@@ -76,20 +73,16 @@ def check_parameter(name: str, value) -> float:
     value : float
         Value in SI units.
     """
-    return _check_scalar(name, value)
-
-
-def _check_scalar(name: str, value) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number ({_range_text(name)}), got {value!r}") from None
+        raise InputError(f"{name} must be a number ({range_text(name)}), got {value!r}") from None
     row = _row(name)
     lo, inclusive = row.minimum, row.zero_allowed
     ok = math.isfinite(x) and (x >= lo if inclusive else x > lo)
     if not ok:
         why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
-        raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
+        raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {range_text(name)}")
     if x != 0 and abs(x) < SMALLEST:
         raise InputError(too_small_text(name, x, row.unit, inclusive))
     return x
@@ -121,7 +114,7 @@ class QuarterCar:
 
     def __post_init__(self) -> None:
         for name in PARAMETERS:
-            object.__setattr__(self, name, _check_scalar(name, getattr(self, name)))
+            object.__setattr__(self, name, check_parameter(name, getattr(self, name)))
 
     @classmethod
     def paper(cls) -> QuarterCar:
@@ -147,7 +140,7 @@ class QuarterCar:
             raise InputError(f"unknown parameter(s) {', '.join(extra)}; known: {', '.join(PARAMETERS)}")
         for name in PARAMETERS:
             if isinstance(data[name], bool) or not isinstance(data[name], int | float):
-                raise InputError(f"{name} must be a number ({_range_text(name)}), got {data[name]!r}")
+                raise InputError(f"{name} must be a number ({range_text(name)}), got {data[name]!r}")
         return cls(**{n: data[n] for n in PARAMETERS})
 
     @classmethod

@@ -15,9 +15,8 @@ from functools import cache
 __all__ = [
     "GRAVITY",
     "PARAMETERS",
-    "SIGNALS",
     "SymbolInfo",
-    "TABLE",
+    "TABLE",  # noqa: F822 (module __getattr__)
     "info",
     "parameter_symbols",
     "s",  # noqa: F822 (module __getattr__)
@@ -38,16 +37,8 @@ class SymbolInfo:
     kind: str  # "parameter", "coordinate", "input", "road", "constant" or "variable"
 
 
-TABLE: tuple[SymbolInfo, ...] = (
-    SymbolInfo("m1", "body (sprung) mass", "kg", r"m_1", "parameter"),
-    SymbolInfo("m2", "wheel (unsprung) mass", "kg", r"m_2", "parameter"),
-    SymbolInfo("cs", "suspension damping coefficient", "N s/m", r"c_s", "parameter"),
-    SymbolInfo("k1", "suspension spring stiffness", "N/m", r"k_1", "parameter"),
-    SymbolInfo("k2", "tyre stiffness", "N/m", r"k_2", "parameter"),
-    SymbolInfo("zk", "body vertical displacement", "m", r"z_k", "coordinate"),
-    SymbolInfo("zp", "wheel vertical displacement", "m", r"z_p", "coordinate"),
-    SymbolInfo("zr", "road elevation under the tyre", "m", r"z_r", "input"),
-    SymbolInfo("fa", "actuator force (on body +, on wheel -)", "N", r"f_a", "input"),
+#: The rows the model ``quarter`` does not hold (road, constants, variables).
+_OTHERS = (
     SymbolInfo("q", "white road-velocity intensity, q = pi R V (sec. 10)", "m^2/s", r"q", "road"),
     SymbolInfo("R", "road irregularity coefficient (sec. 10-11; m, printed as m^3)", "m", r"R", "road"),
     SymbolInfo("V", "vehicle speed", "m/s", r"V", "road"),
@@ -61,11 +52,18 @@ TABLE: tuple[SymbolInfo, ...] = (
 GRAVITY = 9.81
 
 #: Lambdify argument order of every parameter kernel (never ``free_symbols``).
-PARAMETERS: tuple[str, ...] = tuple(r.name for r in TABLE if r.kind == "parameter")
-#: Time-dependent signals: generalised coordinates first, then inputs.
-SIGNALS: tuple[str, ...] = tuple(r.name for r in TABLE if r.kind in ("coordinate", "input"))
+PARAMETERS: tuple[str, ...] = ("m1", "m2", "cs", "k1", "k2")
 
-_BY_NAME = {r.name: r for r in TABLE}
+
+@cache
+def _by_name() -> dict[str, SymbolInfo]:
+    """:data:`TABLE` by name, its Tab. 1 and signal rows read from the model ``quarter``."""
+    from . import get
+
+    m = get("quarter")
+    kinds = ("parameter", m.parameters[:5]), ("coordinate", m.coordinates), ("input", m.roads + m.actuators)
+    rows = [SymbolInfo(x.name, x.meaning, getattr(x, "unit", "m"), x.latex, k) for k, xs in kinds for x in xs]
+    return {r.name: r for r in (*rows, *_OTHERS)}
 
 
 def info(name: str) -> SymbolInfo:
@@ -77,9 +75,9 @@ def info(name: str) -> SymbolInfo:
         Symbol name.
     """
     try:
-        return _BY_NAME[name]
+        return _by_name()[name]
     except KeyError:
-        known = ", ".join(_BY_NAME)
+        known = ", ".join(_by_name())
         raise KeyError(f"unknown symbol {name!r}; known symbols: {known}") from None
 
 
@@ -128,7 +126,9 @@ def parameter_symbols() -> tuple:
 
 
 def __getattr__(name: str):
-    # ``s`` (Laplace variable) and ``t`` (time): created, with SymPy, on first use.
+    # ``s`` (Laplace variable), ``t`` (time) and the table: created on first use.
     if name in ("s", "t"):
         return sym(name)
+    if name == "TABLE":
+        return tuple(_by_name().values())
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -165,7 +165,6 @@ class FuzzyController:
         self._id = np.array([defl.index(r[2]) for r in self.rules])
         io = np.array([self.output.index(r[3]) for r in self.rules])
         self._groups = [np.flatnonzero(io == k) for k in range(len(OUTPUT_LABELS))]
-        self._groups_py = [g.tolist() for g in self._groups]
         self._rules_py = list(zip(self._ia.tolist(), self._iv.tolist(), self._id.tolist(), strict=True))
         # output grid, sampled sets, support slices and trapezoid weights of eq. 34
         out = self.output
@@ -203,12 +202,10 @@ class FuzzyController:
         if self._fast_out:
             self._pk = peaks[:-1, None]  # left peak b_k of segment k, column
             self._seg = np.diff(peaks)[:, None]  # segment length s_k
-            self._mid = 0.5 * (peaks[:-1] + peaks[1:])[:, None]
             hg = self._hg
             # kink position in grid units: pos = p0 + p1 * t (t in [0, 1] along the segment)
             self._pos0 = (self._pk - self.output.lo) / hg
             self._pos1 = self._seg / hg
-            self._kink = hg * hg / self._seg  # hg^2 / s_k: kinks are -1/s, +2/s, -1/s
             self._tables_fast(peaks)
         # the grid correction cancels part of the exact area; it is only used where the grid
         # resolves every set (>= 2 cells per segment), so that cancellation stays small
