@@ -329,14 +329,12 @@ def _deriv_name(name: str, order: int) -> str:
 
 def _to_symbols(expr: sp.Expr) -> sp.Expr:
     """Signals and their time derivatives as plain symbols ``zk``, ``zk_d``, ``zk_dd``."""
-    t = sym("t")
     subs = {}
     for d in expr.atoms(sp.Derivative):
-        order = sum(n for v, n in d.variable_count if v == t)
+        order = sum(int(n) for _, n in d.variable_count)
         subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, order))
     expr = expr.xreplace(subs)
-    fs = {f: sym(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)}
-    return expr.xreplace(fs)
+    return expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)})
 
 
 def _residual_text(expr: sp.Expr, model: QuantitySource) -> str:
@@ -896,14 +894,7 @@ def formula_text(expr: sp.Expr) -> str:
     >>> formula_text(printed.eq1()[0])  # the body line of eq. 1 as printed
     '-cs*zk_d + cs*zp_d - fa + k1*zk - k1*zp + m1*zk_dd'
     """
-    expr = sp.sympify(expr)
-    subs = {}
-    for d in expr.atoms(sp.Derivative):
-        ((f, order),) = d.variable_count
-        subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, int(order)))
-    expr = expr.xreplace(subs)
-    expr = expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)})
-    return sp.sstr(expr)
+    return sp.sstr(_to_symbols(sp.sympify(expr)))
 
 
 def verdict_text(result: dict) -> str:

@@ -50,19 +50,6 @@ def range_text(name: str) -> str:
 _EXPECTED = "{" + ", ".join(f'"{n}": ..' for n in PARAMETERS) + "}"
 
 
-def _int_or_inf(text: str):
-    """JSON integers beyond float range become inf (then refused by the range check)."""
-    try:
-        v = int(text)
-    except ValueError:  # more digits than Python converts (sys.get_int_max_str_digits)
-        return -math.inf if text.startswith("-") else math.inf
-    try:
-        float(v)
-    except OverflowError:
-        return math.inf if v > 0 else -math.inf
-    return v
-
-
 def check_parameter(name: str, value) -> float:
     """``value`` as a float in the allowed range of parameter ``name`` (else :class:`InputError`).
 
@@ -158,6 +145,8 @@ class QuarterCar:
         if str(path) == "":
             raise InputError("parameter file name is empty: give the path of a JSON file")
         from qcar_sym.io import FileTooLarge, read_regular
+
+        from .vehicle import _int_or_inf
 
         p = Path(path)
         try:
