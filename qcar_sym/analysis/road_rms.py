@@ -195,11 +195,8 @@ def contact_groups(model, values: dict[str, float], speed: float, tracks: str = 
     xs = [r.x(values) for r in m.roads]
     front = max(xs)
     names = ["all"] if tracks == "correlated" else sorted({r.track for r in m.roads})
-    groups = []
-    for t in names:
-        idx = [j for j, r in enumerate(m.roads) if tracks == "correlated" or r.track == t]
-        groups.append((idx, [(front - xs[j]) / speed for j in idx]))
-    return groups
+    groups = [[j for j, r in enumerate(m.roads) if tracks == "correlated" or r.track == t] for t in names]
+    return [(idx, [(front - xs[j]) / speed for j in idx]) for idx in groups]
 
 
 def _check_q(q: float) -> float:

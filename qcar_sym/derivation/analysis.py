@@ -150,7 +150,7 @@ def natural_frequency_log_sensitivity() -> tuple[tuple[sp.Expr, ...], tuple[sp.E
 
     One tuple per mode, entries in parameter-table order (cs gives 0: undamped modes).
     """
-    out = []
-    for w2 in natural_frequencies_squared():
-        out.append(tuple(sp.simplify(sym(n) * sp.diff(w2, sym(n)) / (2 * w2)) for n in PARAMETERS))
-    return tuple(out)
+    return tuple(
+        tuple(sp.simplify(sym(n) * sp.diff(w2, sym(n)) / (2 * w2)) for n in PARAMETERS)
+        for w2 in natural_frequencies_squared()
+    )

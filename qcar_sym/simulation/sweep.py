@@ -251,17 +251,15 @@ class SweepTable:
 
     def rows(self) -> list[dict]:
         """``[{"design": i, "seed": s, "parameters": {...}, "metrics": {...}}, ...]`` (plain Python)."""
-        out = []
-        for i in range(len(self)):
-            out.append(
-                {
-                    "design": int(self.columns["design"][i]),
-                    "seed": int(self.columns["seed"][i]),
-                    "parameters": {p: float(self.columns[p][i]) for p in self.parameter_names},
-                    "metrics": {k: _plain(self.columns[k][i]) for k in self.metric_names},
-                }
-            )
-        return out
+        return [
+            {
+                "design": int(self.columns["design"][i]),
+                "seed": int(self.columns["seed"][i]),
+                "parameters": {p: float(self.columns[p][i]) for p in self.parameter_names},
+                "metrics": {k: _plain(self.columns[k][i]) for k in self.metric_names},
+            }
+            for i in range(len(self))
+        ]
 
     def to_csv(self) -> str:
         """Header and every row (the format of ``sweep --out``)."""
