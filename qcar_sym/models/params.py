@@ -3,7 +3,6 @@ parameter table of the model ``quarter`` (``models/library/quarter.toml``, one s
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
@@ -142,33 +141,10 @@ class QuarterCar:
         path : str or pathlib.Path
             A regular JSON file.
         """
-        if str(path) == "":
-            raise InputError("parameter file name is empty: give the path of a JSON file")
-        from qcar_sym.io import FileTooLarge, read_regular
+        from .vehicle import _read_json
 
-        from .vehicle import _int_or_inf
-
-        p = Path(path)
-        try:
-            text = read_regular(p, MAX_FILE_BYTES).decode("utf-8")  # a FIFO or device: refused
-        except FileTooLarge:
-            raise InputError(
-                f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
-                f"(a JSON object {_EXPECTED})"
-            ) from None
-        except OSError as exc:
-            raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise InputError(f"parameter file {p.as_posix()} is not UTF-8 text (JSON expected)") from None
-        try:
-            data = json.loads(text, parse_int=_int_or_inf)
-        except json.JSONDecodeError as exc:
-            raise InputError(
-                f"parameter file {p.as_posix()} is not valid JSON: {exc.msg} (line {exc.lineno}); "
-                f"expected an object {_EXPECTED}"
-            ) from None
-        except RecursionError:
-            raise InputError(f"parameter file {p.as_posix()} is nested too deeply") from None
+        large = f"too large: must be <= {MAX_FILE_BYTES} bytes (a JSON object {_EXPECTED})"
+        data = _read_json(path, _EXPECTED, MAX_FILE_BYTES, ": give the path of a JSON file", large)
         return cls.from_mapping(data)
 
     def as_tuple(self) -> tuple[float, ...]:

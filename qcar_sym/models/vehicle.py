@@ -38,14 +38,18 @@ def _int_or_inf(text: str):
     return v
 
 
-def _read_json(path: str | Path, expected: str):
+def _read_json(path: str | Path, expected: str, limit: int = MAX_PARAMS_BYTES, empty="", large=""):
+    """The JSON value of a parameter file of at most ``limit`` bytes, or one-line InputErrors
+    (``empty`` and ``large`` say more where the name is empty or the file too large)."""
     p = Path(path)
     if str(path) == "":
-        raise InputError("parameter file name is empty")
+        raise InputError("parameter file name is empty" + empty)
     try:
-        raw = read_regular(p, MAX_PARAMS_BYTES)  # a FIFO, device or directory: refused unread
+        raw = read_regular(p, limit)  # a FIFO, device or directory: refused unread
     except FileTooLarge:
-        raise InputError(f"parameter file {p.as_posix()} is larger than {MAX_PARAMS_BYTES} bytes") from None
+        raise InputError(
+            f"parameter file {p.as_posix()} is {large or f'larger than {limit} bytes'}"
+        ) from None
     except OSError as exc:
         raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
     try:
