@@ -148,20 +148,15 @@ def format_polynomial(coeffs, var: str = "s") -> str:
     >>> format_polynomial([6600.0, 0.0, -2.0, 1.8e9])
     '6600 s^3 - 2 s + 1.8e+09'
     """
-    n = len(coeffs) - 1
-    terms = []
+    n, text = len(coeffs) - 1, ""
     for i, c in enumerate(coeffs):
         if c == 0:
             continue
         p = n - i
         mono = "" if p == 0 else (f" {var}" if p == 1 else f" {var}^{p}")
-        terms.append((c < 0, f"{abs(c):.6g}{mono}"))
-    if not terms:
-        return "0"
-    text = ("-" if terms[0][0] else "") + terms[0][1]
-    for neg, term in terms[1:]:
-        text += (" - " if neg else " + ") + term
-    return text
+        sign = (" - " if c < 0 else " + ") if text else ("-" if c < 0 else "")
+        text += f"{sign}{abs(c):.6g}{mono}"
+    return text or "0"
 
 
 def _parameter_lines(m, values: dict, report: bool) -> list[str]:

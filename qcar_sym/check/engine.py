@@ -376,19 +376,18 @@ def name_table(model: QuantitySource = QUARTER) -> dict[str, Name]:
     >>> format_dimension(table["zk_dd"].dimension), table["zk_dd"].meaning
     ('m s^-2', 'acceleration of body vertical displacement')
     """
-    table = {}
-    for n in (*model.parameters, *model.road, "s"):
-        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+
+    def plain(n: str) -> Name:
+        return Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+
+    table = {n: plain(n) for n in (*model.parameters, *model.road, "s")}
     time = dim(*model.dimensions["t"])
     for c in model.coordinates:
         base = dim(*model.dimensions[c])
         for order, what in ((0, ""), (1, "velocity of "), (2, "acceleration of ")):
             n = _deriv_name(c, order)
             table[n] = Name(model.sym(n), plus(base, time, -order), what + model.meaning(c))
-    for u in model.inputs:
-        table[u] = Name(model.sym(u), dim(*model.dimensions[u]), model.meaning(u))
-    for n in model.extra_signals:
-        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+    table.update({n: plain(n) for n in (*model.inputs, *model.extra_signals)})
     return table
 
 

@@ -214,12 +214,11 @@ def output_rows(model) -> dict[str, OutputRow]:
 def _sensor_rows(name: str) -> dict[str, tuple[sp.Matrix, sp.Matrix]]:
     m, S, d = get_model(name), _symbols(name), _definition(name)
     q = list(S.q.values())
-    out = {}
-    for act in m.actuator_names:
-        if act not in d.body_points:
-            continue
-        out[act] = (_jacobian([sp.expand(d.body_points[act])], q), _jacobian([sp.expand(d.works[act])], q))
-    return out
+    return {
+        act: (_jacobian([sp.expand(d.body_points[act])], q), _jacobian([sp.expand(d.works[act])], q))
+        for act in m.actuator_names
+        if act in d.body_points
+    }
 
 
 def sensor_rows(model) -> dict[str, tuple[sp.Matrix, sp.Matrix]]:

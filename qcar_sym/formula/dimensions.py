@@ -150,11 +150,7 @@ def format_dimension(d: Dim) -> str:
     >>> format_dimension((1, 0, -2)), format_dimension(ZERO)
     ('kg s^-2', '1')
     """
-    parts = []
-    for name, e in zip(BASE, d, strict=True):
-        if e == 0:
-            continue
-        parts.append(name if e == 1 else f"{name}^{e}")
+    parts = [name if e == 1 else f"{name}^{e}" for name, e in zip(BASE, d, strict=True) if e != 0]
     return " ".join(parts) or "1"
 
 
