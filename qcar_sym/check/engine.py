@@ -329,14 +329,12 @@ def _deriv_name(name: str, order: int) -> str:
 
 def _to_symbols(expr: sp.Expr) -> sp.Expr:
     """Signals and their time derivatives as plain symbols ``zk``, ``zk_d``, ``zk_dd``."""
-    t = sym("t")
     subs = {}
     for d in expr.atoms(sp.Derivative):
-        order = sum(n for v, n in d.variable_count if v == t)
+        order = sum(int(n) for _, n in d.variable_count)
         subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, order))
     expr = expr.xreplace(subs)
-    fs = {f: sym(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)}
-    return expr.xreplace(fs)
+    return expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)})
 
 
 def _residual_text(expr: sp.Expr, model: QuantitySource) -> str:
@@ -378,19 +376,18 @@ def name_table(model: QuantitySource = QUARTER) -> dict[str, Name]:
     >>> format_dimension(table["zk_dd"].dimension), table["zk_dd"].meaning
     ('m s^-2', 'acceleration of body vertical displacement')
     """
-    table = {}
-    for n in (*model.parameters, *model.road, "s"):
-        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+
+    def plain(n: str) -> Name:
+        return Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+
+    table = {n: plain(n) for n in (*model.parameters, *model.road, "s")}
     time = dim(*model.dimensions["t"])
     for c in model.coordinates:
         base = dim(*model.dimensions[c])
         for order, what in ((0, ""), (1, "velocity of "), (2, "acceleration of ")):
             n = _deriv_name(c, order)
             table[n] = Name(model.sym(n), plus(base, time, -order), what + model.meaning(c))
-    for u in model.inputs:
-        table[u] = Name(model.sym(u), dim(*model.dimensions[u]), model.meaning(u))
-    for n in model.extra_signals:
-        table[n] = Name(model.sym(n), dim(*model.dimensions[n]), model.meaning(n))
+    table.update({n: plain(n) for n in (*model.inputs, *model.extra_signals)})
     return table
 
 
@@ -896,14 +893,7 @@ def formula_text(expr: sp.Expr) -> str:
     >>> formula_text(printed.eq1()[0])  # the body line of eq. 1 as printed
     '-cs*zk_d + cs*zp_d - fa + k1*zk - k1*zp + m1*zk_dd'
     """
-    expr = sp.sympify(expr)
-    subs = {}
-    for d in expr.atoms(sp.Derivative):
-        ((f, order),) = d.variable_count
-        subs[d] = sp.Symbol(_deriv_name(d.expr.func.__name__, int(order)))
-    expr = expr.xreplace(subs)
-    expr = expr.xreplace({f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)})
-    return sp.sstr(expr)
+    return sp.sstr(_to_symbols(sp.sympify(expr)))
 
 
 def verdict_text(result: dict) -> str:

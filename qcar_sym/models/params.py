@@ -3,7 +3,6 @@ parameter table of the model ``quarter`` (``models/library/quarter.toml``, one s
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
@@ -47,23 +46,7 @@ def range_text(name: str) -> str:
     return _row(name).range_text()
 
 
-_range_text = range_text
-
-
 _EXPECTED = "{" + ", ".join(f'"{n}": ..' for n in PARAMETERS) + "}"
-
-
-def _int_or_inf(text: str):
-    """JSON integers beyond float range become inf (then refused by the range check)."""
-    try:
-        v = int(text)
-    except ValueError:  # more digits than Python converts (sys.get_int_max_str_digits)
-        return -math.inf if text.startswith("-") else math.inf
-    try:
-        float(v)
-    except OverflowError:
-        return math.inf if v > 0 else -math.inf
-    return v
 
 
 def check_parameter(name: str, value) -> float:
@@ -76,20 +59,16 @@ def check_parameter(name: str, value) -> float:
     value : float
         Value in SI units.
     """
-    return _check_scalar(name, value)
-
-
-def _check_scalar(name: str, value) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number ({_range_text(name)}), got {value!r}") from None
+        raise InputError(f"{name} must be a number ({range_text(name)}), got {value!r}") from None
     row = _row(name)
     lo, inclusive = row.minimum, row.zero_allowed
     ok = math.isfinite(x) and (x >= lo if inclusive else x > lo)
     if not ok:
         why = " (beyond the floating-point range the model can evaluate)" if math.isinf(x) else ""
-        raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {_range_text(name)}")
+        raise InputError(f"{name} = {x!r} is out of range{why}: {name} must be {range_text(name)}")
     if x != 0 and abs(x) < SMALLEST:
         raise InputError(too_small_text(name, x, row.unit, inclusive))
     return x
@@ -121,7 +100,7 @@ class QuarterCar:
 
     def __post_init__(self) -> None:
         for name in PARAMETERS:
-            object.__setattr__(self, name, _check_scalar(name, getattr(self, name)))
+            object.__setattr__(self, name, check_parameter(name, getattr(self, name)))
 
     @classmethod
     def paper(cls) -> QuarterCar:
@@ -147,7 +126,7 @@ class QuarterCar:
             raise InputError(f"unknown parameter(s) {', '.join(extra)}; known: {', '.join(PARAMETERS)}")
         for name in PARAMETERS:
             if isinstance(data[name], bool) or not isinstance(data[name], int | float):
-                raise InputError(f"{name} must be a number ({_range_text(name)}), got {data[name]!r}")
+                raise InputError(f"{name} must be a number ({range_text(name)}), got {data[name]!r}")
         return cls(**{n: data[n] for n in PARAMETERS})
 
     @classmethod
@@ -162,31 +141,10 @@ class QuarterCar:
         path : str or pathlib.Path
             A regular JSON file.
         """
-        if str(path) == "":
-            raise InputError("parameter file name is empty: give the path of a JSON file")
-        from qcar_sym.io import FileTooLarge, read_regular
+        from .vehicle import _read_json
 
-        p = Path(path)
-        try:
-            text = read_regular(p, MAX_FILE_BYTES).decode("utf-8")  # a FIFO or device: refused
-        except FileTooLarge:
-            raise InputError(
-                f"parameter file {p.as_posix()} is too large: must be <= {MAX_FILE_BYTES} bytes "
-                f"(a JSON object {_EXPECTED})"
-            ) from None
-        except OSError as exc:
-            raise InputError(f"cannot read parameter file {p.as_posix()}: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise InputError(f"parameter file {p.as_posix()} is not UTF-8 text (JSON expected)") from None
-        try:
-            data = json.loads(text, parse_int=_int_or_inf)
-        except json.JSONDecodeError as exc:
-            raise InputError(
-                f"parameter file {p.as_posix()} is not valid JSON: {exc.msg} (line {exc.lineno}); "
-                f"expected an object {_EXPECTED}"
-            ) from None
-        except RecursionError:
-            raise InputError(f"parameter file {p.as_posix()} is nested too deeply") from None
+        large = f"too large: must be <= {MAX_FILE_BYTES} bytes (a JSON object {_EXPECTED})"
+        data = _read_json(path, _EXPECTED, MAX_FILE_BYTES, ": give the path of a JSON file", large)
         return cls.from_mapping(data)
 
     def as_tuple(self) -> tuple[float, ...]:
