@@ -157,7 +157,6 @@ def bracket(eq: int) -> sp.Expr:
 
 #: Paper equation of each RMS output.
 EQUATION = {"body_acc": 29, "suspension_travel": 30, "tyre_load_ratio": 31}
-_EQ = EQUATION  # the name notebook 06 reads
 
 
 @cache
