@@ -151,3 +151,14 @@ def notebook_model_files(tmp_path_factory):
     folder = tmp_path_factory.mktemp("notebook-models")
     (folder / ENGINE_FILE).write_text(namespace["model_file"]())
     return folder
+
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    """An empty cache directory of this test only (``$QCAR_SYM_CACHE_DIR``), fresh counters."""
+    from qcar_sym import diskcache as disk
+
+    d = tmp_path / "cache"
+    monkeypatch.setenv(disk.ENV, str(d))
+    monkeypatch.setattr(disk, "STATS", disk.Stats())
+    return d

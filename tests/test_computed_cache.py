@@ -9,14 +9,6 @@ import pytest
 from qcar_sym import diskcache as disk
 
 
-@pytest.fixture
-def cache_dir(tmp_path, monkeypatch):
-    d = tmp_path / "cache"
-    monkeypatch.setenv(disk.ENV, str(d))
-    monkeypatch.setattr(disk, "STATS", disk.Stats())
-    return d
-
-
 def _counting(value):
     calls = []
 

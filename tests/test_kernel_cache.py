@@ -26,14 +26,6 @@ def _spec(calls):
     return build
 
 
-@pytest.fixture
-def cache_dir(tmp_path, monkeypatch):
-    d = tmp_path / "cache"
-    monkeypatch.setenv(disk.ENV, str(d))
-    monkeypatch.setattr(disk, "STATS", disk.Stats())
-    return d
-
-
 def _entry(d: Path, name: str) -> Path:
     return d / disk.entry_name(name, disk.source_key())
 
