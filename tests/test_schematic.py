@@ -92,3 +92,37 @@ def test_schematic_labels_overlap_neither_each_other_nor_the_springs(name):
             assert fx0 <= box.x0 and box.x1 <= fx1 and fy0 <= box.y0 and box.y1 <= fy1, f"{name}: {a} cut off"
     finally:
         plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    "name", [n for n in models.names() if len({r.track for r in models.get(n).roads}) == 1]
+)
+def test_a_rigid_body_sits_at_its_centre_of_mass_with_the_contacts_distances(name):
+    """Each side-view model whose body pitches: one dimension line per road contact from the
+    centre-of-mass mark, of drawn length proportional to the contact's x from the model data
+    (a != b shows), labelled with the parameter of that position."""
+    from matplotlib.text import Annotation
+
+    model = models.get(name)
+    rotating = any(c.unit == "rad" for c in model.coordinates)
+    fig = schematic(name)
+    try:
+        ax = fig.axes[0]
+        dims = [t for t in ax.texts if isinstance(t, Annotation) and t.arrowprops.get("arrowstyle") == "<->"]
+        marks = [ln for ln in ax.lines if ln.get_marker() == "o"]
+        if not rotating:
+            assert not dims and not marks
+            return
+        (mark,) = marks
+        x_com = mark.get_xdata()[0]
+        x = {r.name: r.x(model.defaults) for r in model.roads}
+        assert len(dims) == len(x) and {round(d.xyann[0] - x_com, 12) for d in dims} == {0.0}
+        lengths = sorted(d.xy[0] - x_com for d in dims)
+        assert lengths == pytest.approx(
+            sorted(v * lengths[-1] / max(x.values()) for v in x.values()), rel=1e-12
+        )
+        texts = {t.get_text() for t in ax.texts}
+        for r in model.roads:
+            assert f"${model.parameter(r.position[0][0]).latex}$" in texts
+    finally:
+        plt.close(fig)

@@ -107,8 +107,9 @@ def _levels(model, elements) -> dict[str, int]:
     return level
 
 
-def _positions(model, elements, level) -> dict[str, tuple[float, float]]:
-    """(x, y) of each node: roads from their data, bodies over what they rest on."""
+def _positions(model, elements, level, owner) -> dict[str, tuple[float, float]]:
+    """(x, y) of each node: roads from their data, bodies over what they rest on; a body
+    that rotates at its centre of mass, the origin of ``Road.x``."""
     d = model.defaults
     xs = {r.name: r.x(d) for r in model.roads}
     gaps = np.diff(sorted(set(xs.values())))
@@ -123,6 +124,8 @@ def _positions(model, elements, level) -> dict[str, tuple[float, float]]:
             if me == n and o in pos
         ]
         pos[n] = tuple(np.mean(below, axis=0)) if below else (0.0, 0.0)
+        if n in owner.values():
+            pos[n] = (0.0, pos[n][1])
     return pos
 
 
@@ -213,11 +216,18 @@ def _draw_bodies(ax, model, level, pos, span, owner):
         ax.add_patch(mpatches.Rectangle((lo, Z - _BOX / 2), hi - lo, _BOX, fc="0.88", ec="k", lw=1.3))
         rots = [r for r, o in owner.items() if o == n]
         text = ", ".join(m for m in [masses[n], *(masses[r] for r in rots)] if m)
-        ax.text((lo + hi) / 2, Z, f"${text}$", ha="center", va="center", fontsize=10)
+        if rots:  # a rigid body: its centre of mass, the masses beside it, the contacts' distances
+            X = min(max(X, lo + 0.3), hi - 0.3)
+            ax.plot([X], [Z], marker="o", ms=7, mfc="w", mec="k", ls="none")
+            ax.plot([X], [Z], marker="+", ms=7, color="k", ls="none")
+            ax.text(X + 0.22, Z, f"${text}$", ha="left", va="center", fontsize=10)
+            _draw_distances(ax, model, pos, X, Z + _BOX / 2 + 0.8)
+        else:
+            ax.text((lo + hi) / 2, Z, f"${text}$", ha="center", va="center", fontsize=10)
         ax.annotate("", (hi + 0.2, Z + 0.45), (hi + 0.2, Z), arrowprops={"arrowstyle": "->", "lw": 1.2})
         ax.text(hi + 0.27, Z + 0.3, f"${latex[n]}$", fontsize=10)
         for i, r in enumerate(rots):
-            xc = (lo + hi) / 2 + 0.6 * (i - (len(rots) - 1) / 2)
+            xc = X + 0.6 * (i - (len(rots) - 1) / 2)
             arc = mpatches.FancyArrowPatch(
                 (xc - 0.22, Z + _BOX / 2 + 0.08),
                 (xc + 0.22, Z + _BOX / 2 + 0.08),
@@ -227,6 +237,25 @@ def _draw_bodies(ax, model, level, pos, span, owner):
             )
             ax.add_patch(arc)
             ax.text(xc, Z + _BOX / 2 + 0.32, f"${latex[r]}$", ha="center", fontsize=10)
+
+
+def _draw_distances(ax, model, pos, X, Z):
+    """Dimension lines from the centre of mass (projected x ``X``) to the road contacts of a
+    side view (one track), labelled with the parameter of each contact's position."""
+    tracks = {r.track for r in model.roads}
+    if len(tracks) != 1:
+        return
+    for r in model.roads:
+        if len(r.position) != 1:
+            continue
+        Xr = _project(*pos[r.name], 0.0)[0]
+        ax.annotate(
+            "", (Xr, Z), (X, Z), arrowprops={"arrowstyle": "<->", "lw": 0.8, "shrinkA": 0, "shrinkB": 0}
+        )
+        ax.plot([Xr, Xr], [Z - 0.12, Z + 0.12], color="k", lw=0.8)
+        label = model.parameter(r.position[0][0]).latex
+        ax.text((X + Xr) / 2, Z + 0.08, f"${label}$", ha="center", va="bottom", fontsize=10)
+    ax.plot([X, X], [Z - 0.12, Z + 0.12], color="k", lw=0.8)
 
 
 def _draw_roads(ax, model, pos, span):
@@ -269,7 +298,7 @@ def schematic(model):
     elements, owner = _elements(model)
     level = _levels(model, elements)
     elements = _oriented(elements, level)
-    pos = _positions(model, elements, level)
+    pos = _positions(model, elements, level, owner)
     fig, ax = plt.subplots()
     span = _draw_elements(ax, elements, level, pos)
     _draw_bodies(ax, model, level, pos, span, owner)
