@@ -51,8 +51,9 @@ def mode_shape(ax, car: QuarterCar, mode: int = 1) -> np.ndarray:
     """
     u = linear_model(car).mode_shapes
     v = u[:, mode - 1]
-    _ = ax.plot([0, 1], v, "o-", lw=2)
+    ax.stem([0, 1], v, basefmt=" ")  # one amplitude per coordinate: no line between them
     ax.axhline(0, color="0.6", lw=0.8)
+    ax.set_xlim(-0.5, 1.5)
     ax.set_xticks([0, 1], ["body $z_k$", "wheel $z_p$"])
     ax.set_ylabel(r"amplitude $u$ [kg$^{-1/2}$]")
     ax.set_title(f"mode {mode}")
