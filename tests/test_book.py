@@ -14,6 +14,7 @@ import re
 import shutil
 import subprocess
 import sys
+from html import escape as html_escape
 from pathlib import Path
 
 import nbformat
@@ -218,3 +219,19 @@ def test_evidence_link_formats():
         '<a href="02-modes-and-poles.html">02-modes-and-poles, sec. 1-2</a>'
     )
     assert evidence_link("the paper, sec. 3 <b>", {}) == "the paper, sec. 3 &lt;b&gt;"
+
+
+def test_a_widget_shows_a_note_not_an_empty_box(book):
+    """Notebook 04 stores a live slider widget; the static page says how to use it instead of
+    embedding widget views that no widget manager renders offline (an empty box)."""
+    from qcar_sym.course.book import WIDGET_NOTE
+
+    nb = nbformat.read(ROOT / "notebooks" / "04-frequency-response.ipynb", as_version=4)
+    widget_cells = [
+        c
+        for c in nb.cells
+        if any("application/vnd.jupyter.widget-view+json" in o.get("data", {}) for o in c.get("outputs", []))
+    ]
+    page = (book / "04-frequency-response.html").read_text()
+    assert widget_cells and page.count(html_escape(WIDGET_NOTE)) == len(widget_cells)
+    assert "widget-view+json" not in page and "widget-state+json" not in page

@@ -35,11 +35,35 @@ td, th { border: 1px solid #ccc; padding: 0.2rem 0.4rem; vertical-align: top; }
 """
 
 
+#: What a page shows in place of a live widget (the book has no kernel and no widget manager).
+WIDGET_NOTE = "Interactive widget: open this notebook in Jupyter to move its sliders (the book is static)."
+_WIDGET = "application/vnd.jupyter.widget-view+json"
+
+
+def _without_widgets(nb):
+    """A copy of ``nb`` whose widget outputs are :data:`WIDGET_NOTE` (one per cell) and whose
+    saved widget state is dropped: offline, a widget would render as an empty box."""
+    import copy
+
+    import nbformat
+
+    nb = copy.deepcopy(nb)
+    nb.metadata.pop("widgets", None)
+    for cell in nb.cells:
+        outs = cell.get("outputs", [])
+        if any(_WIDGET in o.get("data", {}) for o in outs):
+            note = nbformat.v4.new_output(
+                "display_data", {"text/html": f"<p><em>{html.escape(WIDGET_NOTE)}</em></p>"}
+            )
+            cell.outputs = [note] + [o for o in outs if _WIDGET not in o.get("data", {})]
+    return nb
+
+
 def _page(name: str, nb, prev: str | None = None, nxt: str | None = None) -> str:
     """The notebook as HTML (offline: :func:`offline_page`), with links to the index and its neighbours."""
     from nbconvert import HTMLExporter
 
-    body, _ = HTMLExporter(template_name="lab").from_notebook_node(nb)
+    body, _ = HTMLExporter(template_name="lab").from_notebook_node(_without_widgets(nb))
     e = html.escape
     links = "".join(
         f' &middot; <a href="{e(href)}">{label} {e(href.removesuffix(".html"))}</a>'
