@@ -235,3 +235,11 @@ def test_a_widget_shows_a_note_not_an_empty_box(book):
     page = (book / "04-frequency-response.html").read_text()
     assert widget_cells and page.count(html_escape(WIDGET_NOTE)) == len(widget_cells)
     assert "widget-view+json" not in page and "widget-state+json" not in page
+
+
+def test_every_figure_has_alternative_text_naming_its_section(book):
+    for name, _ in COURSE:
+        page = (book / name.replace(".ipynb", ".html")).read_text()
+        alts = re.findall(r'<img[^>]*\balt="([^"]*)"', page)
+        assert len(alts) == len(re.findall(r"<img\b", page)), name
+        assert all(a.startswith("Figure in section ") and len(a) > 20 for a in alts), (name, alts[:3])

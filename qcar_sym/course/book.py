@@ -40,30 +40,49 @@ WIDGET_NOTE = "Interactive widget: open this notebook in Jupyter to move its sli
 _WIDGET = "application/vnd.jupyter.widget-view+json"
 
 
-def _without_widgets(nb):
-    """A copy of ``nb`` whose widget outputs are :data:`WIDGET_NOTE` (one per cell) and whose
-    saved widget state is dropped: offline, a widget would render as an empty box."""
+def _static(nb):
+    """``(copy of nb, alt texts)`` for a static page: widget outputs become :data:`WIDGET_NOTE`
+    (one per cell) and the saved widget state is dropped (offline, a widget would render as
+    an empty box); each figure, in order, gets "Figure in section <heading>" as its
+    alternative text (the lab template writes nbconvert's "No description has been provided")."""
     import copy
 
     import nbformat
 
     nb = copy.deepcopy(nb)
     nb.metadata.pop("widgets", None)
+    heading, alts = "", []
     for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            found = re.findall(r"^#+\s+(.+)$", cell.source, re.M)
+            # the heading's words without TeX or Markdown marks (an attribute is never typeset)
+            heading = re.sub(r"[$\\{}`*_]", "", found[-1]).strip() if found else heading
         outs = cell.get("outputs", [])
         if any(_WIDGET in o.get("data", {}) for o in outs):
             note = nbformat.v4.new_output(
                 "display_data", {"text/html": f"<p><em>{html.escape(WIDGET_NOTE)}</em></p>"}
             )
-            cell.outputs = [note] + [o for o in outs if _WIDGET not in o.get("data", {})]
-    return nb
+            cell.outputs = outs = [note] + [o for o in outs if _WIDGET not in o.get("data", {})]
+        alts += [
+            f"Figure in section {heading}"
+            for o in outs
+            if {"image/png", "image/jpeg"} & set(o.get("data", {}))
+        ]
+    return nb, alts
 
 
 def _page(name: str, nb, prev: str | None = None, nxt: str | None = None) -> str:
     """The notebook as HTML (offline: :func:`offline_page`), with links to the index and its neighbours."""
     from nbconvert import HTMLExporter
 
-    body, _ = HTMLExporter(template_name="lab").from_notebook_node(_without_widgets(nb))
+    nb, alts = _static(nb)
+    body, _ = HTMLExporter(template_name="lab").from_notebook_node(nb)
+    alt = iter(alts)
+    body = re.sub(
+        r'alt="No description has been provided for this image"',
+        lambda m: f'alt="{html.escape(next(alt, "Figure"))}"',
+        body,
+    )
     e = html.escape
     links = "".join(
         f' &middot; <a href="{e(href)}">{label} {e(href.removesuffix(".html"))}</a>'
