@@ -213,11 +213,12 @@ def _draw_bodies(ax, model, level, pos, span, owner):
             continue
         X, Z = _project(pos[n][0], pos[n][1], level[n] * _LEVEL)
         lo, hi = min(span.get(n, [X])) - 0.35, max(span.get(n, [X])) + 0.35
-        ax.add_patch(mpatches.Rectangle((lo, Z - _BOX / 2), hi - lo, _BOX, fc="0.88", ec="k", lw=1.3))
         rots = [r for r, o in owner.items() if o == n]
+        if rots:  # a rigid body reaches its centre of mass, wherever that lies
+            lo, hi = min(lo, X - 0.3), max(hi, X + 0.3)
+        ax.add_patch(mpatches.Rectangle((lo, Z - _BOX / 2), hi - lo, _BOX, fc="0.88", ec="k", lw=1.3))
         text = ", ".join(m for m in [masses[n], *(masses[r] for r in rots)] if m)
         if rots:  # a rigid body: its centre of mass, the masses beside it, the contacts' distances
-            X = min(max(X, lo + 0.3), hi - 0.3)
             ax.plot([X], [Z], marker="o", ms=7, mfc="w", mec="k", ls="none")
             ax.plot([X], [Z], marker="+", ms=7, color="k", ls="none")
             ax.text(X + 0.22, Z, f"${text}$", ha="left", va="center", fontsize=10)
@@ -245,9 +246,8 @@ def _draw_distances(ax, model, pos, X, Z):
     tracks = {r.track for r in model.roads}
     if len(tracks) != 1:
         return
-    for r in model.roads:
-        if len(r.position) != 1:
-            continue
+    roads = [r for r in model.roads if len(r.position) == 1]
+    for r in roads:
         Xr = _project(*pos[r.name], 0.0)[0]
         ax.annotate(
             "", (Xr, Z), (X, Z), arrowprops={"arrowstyle": "<->", "lw": 0.8, "shrinkA": 0, "shrinkB": 0}
@@ -255,7 +255,8 @@ def _draw_distances(ax, model, pos, X, Z):
         ax.plot([Xr, Xr], [Z - 0.12, Z + 0.12], color="k", lw=0.8)
         label = model.parameter(r.position[0][0]).latex
         ax.text((X + Xr) / 2, Z + 0.08, f"${label}$", ha="center", va="bottom", fontsize=10)
-    ax.plot([X, X], [Z - 0.12, Z + 0.12], color="k", lw=0.8)
+    if roads:
+        ax.plot([X, X], [Z - 0.12, Z + 0.12], color="k", lw=0.8)
 
 
 def _draw_roads(ax, model, pos, span):

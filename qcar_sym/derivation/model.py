@@ -22,8 +22,7 @@ import sympy as sp
 from ..diskcache import persistent, storable
 from ..errors import InputError, UnknownName
 from ..models import get as get_model
-from ..models.base import HURWITZ_SYMBOLIC_MAX_DOF as _HURWITZ_MAX
-from ..models.base import Definition, Symbols
+from ..models.base import HURWITZ_SYMBOLIC_MAX_DOF, Definition, Symbols
 
 __all__ = [
     "Matrices",
@@ -311,11 +310,6 @@ def transfer_function(model, key: str) -> tuple[sp.Poly, sp.Poly]:
         ``"output/input"``.
     """
     return _tf(_name(model), key)
-
-
-#: Largest model (coordinates) whose Hurwitz minors are expanded symbolically (defined
-#: in :mod:`qcar_sym.models.base`, so that the numeric tiers need not import SymPy).
-HURWITZ_SYMBOLIC_MAX_DOF = _HURWITZ_MAX
 
 
 @persistent(model_arg=True)
